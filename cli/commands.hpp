@@ -1,0 +1,59 @@
+// cli/commands.hpp -- how a tier plugs its tools into the `agingshear` command.
+//
+// Each tier has one file here (aging_commands.cpp, pt_commands.cpp, ...) that defines its
+// register_* function: it adds a subcommand group to the app, with one subcommand per tool.
+// Every run subcommand takes the common options of add_run_options() and builds its
+// configuration with resolve_config(). The CLI stays thin: it reads configuration, builds the
+// tier's validated parameter structs, calls the tier's driver and writes files.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/config.hpp"
+
+namespace cli {
+
+//! The options every run subcommand takes.
+struct RunOptions {
+  std::string config_file;          //!< --config FILE.toml
+  std::vector<std::string> sets;    //!< --set KEY=VALUE (repeatable)
+  std::string out;                  //!< --out DIR
+  std::uint64_t seed = 1;           //!< --seed N
+  int threads = 0;                  //!< --threads N (0 = all cores)
+  bool quiet = false;               //!< --quiet
+};
+
+//! Adds --config, --set, --out (default `default_out`), --seed, --threads, --quiet to `cmd`.
+std::shared_ptr<RunOptions> add_run_options(CLI::App* cmd, std::string default_out);
+
+//! Defaults text -> file -> --set overrides, validated. Also applies --threads and --quiet,
+//! and creates the output directory.
+core::Config resolve_config(std::string_view defaults_toml, const RunOptions& opt);
+
+//! Adds a `defaults` subcommand to a tool that prints its documented default configuration.
+void add_print_defaults(CLI::App* group, std::string name, std::string defaults_toml);
+
+void register_aging(CLI::App& app);
+void register_pt(CLI::App& app);
+void register_stack(CLI::App& app);
+void register_md(CLI::App& app);
+void register_compare(CLI::App& app);
+
+//! The demo: a list of agingshear command lines run in order, each writing under runs/demo/.
+//! Each tier appends its own steps in its demo_steps_* function.
+std::vector<std::vector<std::string>> demo_steps(const std::string& out_root);
+void demo_steps_pt(std::vector<std::vector<std::string>>& steps, const std::string& out_root);
+void demo_steps_stack(std::vector<std::vector<std::string>>& steps, const std::string& out_root);
+void demo_steps_md(std::vector<std::vector<std::string>>& steps, const std::string& out_root);
+
+//! Builds the full application (used by main and by the demo to run each step).
+std::unique_ptr<CLI::App> make_app();
+
+}  // namespace cli

@@ -1,0 +1,21 @@
+// core/plot.hpp -- the one way tools turn CSV into PNG.
+//
+// A figure is drawn by a Python script in plots/ (matplotlib, Agg backend) from CSV files the
+// run has already written. If python3 or matplotlib is missing, or the script fails, plot()
+// prints a warning and returns false: the run still succeeds and its CSV files stay.
+// The plots directory is found from $AGINGSHEAR_PLOTS, else the source tree the binary was
+// built from.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace core {
+
+//! Runs `python3 plots/<script> args...`; returns true if the script succeeded.
+bool plot(const std::string& script, const std::vector<std::string>& args);
+//! The plots directory in use.
+std::filesystem::path plots_dir();
+
+}  // namespace core

@@ -1,0 +1,19 @@
+# One GoogleTest executable per tier; each folder's CMakeLists adds its own.
+include(GoogleTest)
+
+# agingshear_add_test(NAME SOURCES... LIBS ...): a test executable registered with CTest.
+function(agingshear_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main agingshear_warnings)
+  target_compile_definitions(${name} PRIVATE AGINGSHEAR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(aging)
+foreach(tier pt_model layer_stack md compare)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/CMakeLists.txt)
+    add_subdirectory(${tier})
+  endif()
+endforeach()
