@@ -1,0 +1,84 @@
+// cli/common.cpp -- options shared by every run subcommand, and the app itself.
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/progress.hpp"
+#include "core/run_info.hpp"
+#include "core/threads.hpp"
+
+namespace cli {
+
+std::shared_ptr<RunOptions> add_run_options(CLI::App* cmd, std::string default_out) {
+  auto opt = std::make_shared<RunOptions>();
+  opt->out = std::move(default_out);
+  cmd->add_option("--config", opt->config_file, "TOML configuration file (keys as in `defaults`)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", opt->sets,
+                  "Override one key: --set KEY=VALUE, VALUE a TOML value (repeatable), "
+                  "e.g. --set aging.kind=log --set 'pt.rates=[1e-3,1e-2]'")
+      ->take_all();
+  cmd->add_option("--out", opt->out, "Output directory")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--threads", opt->threads, "Threads (0 = all cores); results do not depend on it")
+      ->capture_default_str();
+  cmd->add_flag("--quiet,-q", opt->quiet, "No progress line or informational output");
+  return opt;
+}
+
+core::Config resolve_config(std::string_view defaults_toml, const RunOptions& opt) {
+  core::set_quiet(opt.quiet);
+  core::set_threads(opt.threads);
+  auto cfg = core::Config::from_defaults(defaults_toml);
+  if (!opt.config_file.empty()) cfg.merge_file(opt.config_file);
+  for (const auto& s : opt.sets) cfg.set(s);
+  core::ensure_directory(opt.out);
+  return cfg;
+}
+
+void add_print_defaults(CLI::App* group, std::string name, std::string defaults_toml) {
+  auto* cmd = group->add_subcommand(
+      "defaults", "Print the documented default configuration of `" + name + "` (a valid --config file)");
+  cmd->callback([text = std::move(defaults_toml)] { std::cout << text; });
+}
+
+std::unique_ptr<CLI::App> make_app() {
+  auto app = std::make_unique<CLI::App>(
+      "agingshear " + core::version() +
+      ": sheared granular matter with contact aging, in three tiers\n"
+      "  aging  the shared aging laws G(s)\n"
+      "  pt     tier 1, the aging Prandtl-Tomlinson model (mean field)\n"
+      "  stack  tier 2, a stack of coupled PT interfaces (shear bands)\n"
+      "  md     tier 3, molecular dynamics of soft disks with contact aging\n"
+      "  demo   the default demo, written under runs/demo/",
+      "agingshear");
+  app->set_version_flag("--version", "agingshear " + core::version() + " (git " +
+                                          core::git_revision() + ")");
+  app->require_subcommand(1);
+  register_aging(*app);
+  register_pt(*app);
+  register_stack(*app);
+  register_md(*app);
+  register_compare(*app);
+
+  auto* demo = app->add_subcommand("demo", "Run the default demo (every tier's quick look) into --out");
+  auto out = std::make_shared<std::string>("runs/demo");
+  auto quiet = std::make_shared<bool>(false);
+  demo->add_option("--out", *out, "Output root")->capture_default_str();
+  demo->add_flag("--quiet,-q", *quiet, "No progress line");
+  demo->callback([out, quiet] {
+    for (auto args : demo_steps(*out)) {
+      if (*quiet) args.push_back("--quiet");
+      std::string line = "agingshear";
+      for (const auto& a : args) line += " " + a;
+      std::cerr << "demo: " << line << "\n";
+      auto step = make_app();
+      std::vector<std::string> rev(args.rbegin(), args.rend());  // CLI11 takes them reversed
+      step->parse(rev);
+    }
+    std::cerr << "demo: done, results under " << *out << "/\n";
+  });
+  return app;
+}
+
+}  // namespace cli
