@@ -57,8 +57,9 @@ bool plot(const std::string& script, const std::vector<std::string>& args) {
     warn("plot script '" + path.string() + "' not found; CSV kept, no PNG");
     return false;
   }
-  std::string cmd = "MPLBACKEND=Agg " + shell_quote(python()) + " " + shell_quote(path.string());
-  for (const auto& a : args) cmd += " " + shell_quote(a);
+  std::string cmd = "MPLBACKEND=Agg ";
+  cmd.append(shell_quote(python())).append(" ").append(shell_quote(path.string()));
+  for (const auto& a : args) cmd.append(" ").append(shell_quote(a));
   cmd += " </dev/null";
   int rc = std::system(cmd.c_str());
   if (rc != 0) {
