@@ -17,3 +17,6 @@ foreach(tier pt_model layer_stack md compare)
     add_subdirectory(${tier})
   endif()
 endforeach()
+
+# End-to-end checks of the command line (exit codes, messages, optional plots).
+add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:agingshear>)

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# tests/cli/cli_test.sh AGINGSHEAR -- end-to-end checks of the command line: help, version,
+# exit code 2 with a one-line message on bad input (nothing written), plots optional.
+set -u
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+pass=0
+check() {  # check NAME CONDITION...
+  local name=$1; shift
+  if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
+}
+
+"$bin" --help >"$tmp/help" 2>&1
+check "help exits 0 and lists tools" grep -q "aging" "$tmp/help"
+"$bin" --version >"$tmp/version" 2>&1
+check "version names the git revision" grep -q "agingshear .* (git " "$tmp/version"
+
+# Unknown key: exit 2, one line naming the key and the nearest valid one, no output written.
+"$bin" aging curve --out "$tmp/bad" --set aging.gmx=3 2>"$tmp/err"; rc=$?
+check "unknown key exits 2" test "$rc" -eq 2
+check "unknown key message names both keys" grep -q "unknown key 'aging.gmx'.*'aging.gmax'" "$tmp/err"
+check "error is one line" test "$(wc -l <"$tmp/err")" -eq 1
+check "nothing written on error" test ! -e "$tmp/bad/aging_curve.csv"
+
+# Out-of-range value: exit 2 naming the key and range.
+"$bin" aging curve --out "$tmp/bad2" --set aging.gmax=0.5 2>"$tmp/err2"; rc=$?
+check "gmax < 1 exits 2" test "$rc" -eq 2
+check "gmax message names key and range" grep -q "aging.gmax = 0.5 .*>= 1" "$tmp/err2"
+check "nothing written on range error" test ! -e "$tmp/bad2/aging_curve.csv"
+
+# Wrong type.
+"$bin" aging curve --out "$tmp/bad3" --set curve.points=abc 2>"$tmp/err3"; rc=$?
+check "wrong type exits 2" test "$rc" -eq 2
+
+# A good run with the plotting stack missing: a warning, exit 0, the CSV stays.
+AGINGSHEAR_PYTHON=/nonexistent/python3 "$bin" aging curve --quiet --out "$tmp/noplot" 2>"$tmp/warn"; rc=$?
+check "missing matplotlib is not a failure" test "$rc" -eq 0
+check "missing matplotlib warns" grep -q "warning: .*matplotlib" "$tmp/warn"
+check "CSV written without plots" test -s "$tmp/noplot/aging_curve.csv"
+check "run.json written" test -s "$tmp/noplot/run.json"
+check "no PNG without plots" test ! -e "$tmp/noplot/aging_curve.png"
+
+# A config file plus --set, resolved into run.json.
+printf '[aging]\nkind = "log"\ntau0 = 5.0\n' >"$tmp/c.toml"
+AGINGSHEAR_PYTHON=/nonexistent/python3 "$bin" aging curve --quiet --out "$tmp/cfg" --config "$tmp/c.toml" --set aging.tau0=7 2>/dev/null
+check "config + set resolved in run.json" grep -q '"tau0": 7.0' "$tmp/cfg/run.json"
+check "config kind used" grep -q '"kind": "log"' "$tmp/cfg/run.json"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
