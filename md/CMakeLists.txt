@@ -1,3 +1,16 @@
-# md: placeholder until the tier is built (an empty interface library keeps the CLI linking).
-add_library(md INTERFACE)
-target_link_libraries(md INTERFACE aging core)
+# md: tier 3, 2D soft-disk molecular dynamics with contact aging under Lees-Edwards shear.
+add_library(md
+  src/engine.cpp
+  src/io.cpp
+  src/protocols.cpp
+  src/config.cpp)
+target_include_directories(md PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(md PUBLIC aging core PRIVATE agingshear_warnings)
+if(AGINGSHEAR_OPENMP)
+  target_link_libraries(md PUBLIC OpenMP::OpenMP_CXX)
+endif()
+# The force loop is the hot path: -O3 and no errno on sqrt (no change to results; no
+# -march=native and no -ffast-math, so the binary runs on any x86-64 and results are exact).
+if(CMAKE_BUILD_TYPE STREQUAL "Release" OR CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
+  target_compile_options(md PRIVATE -O3 -fno-math-errno)
+endif()

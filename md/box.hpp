@@ -1,0 +1,100 @@
+// md/box.hpp -- the Lees-Edwards box: a periodic L_x x L_y cell sheared along x.
+//
+// The image of the cell above (y + L_y) is displaced by the running offset delta along x and
+// moves with the velocity jump gdot L_y(t):
+//   image above of (x, y, v_x) = (x + delta, y + L_y, v_x + gdot L_y),   d(delta)/dt = gdot L_y(t).
+// The imposed flow is u_x(y) = gdot (y - L_y/2), consistent with the images. delta is kept in
+// [-L_x/2, L_x/2) (the tilt of the equivalent triclinic cell, as LAMMPS and extended XYZ write it).
+// The minimum image of r_j - r_i picks the y image first (|dy| <= L_y/2), then the x image.
+// It is exactly antisymmetric (image(r_i - r_j) = -image(r_j - r_i)), so pair forces cancel.
+#pragma once
+
+#include <cmath>
+
+namespace md {
+
+struct LeesEdwardsBox {
+  double lx = 1.0;      //!< cell width (x, flow direction)
+  double ly = 1.0;      //!< cell height (y, gradient direction); breathes under the barostat
+  double offset = 0.0;  //!< delta: x shift of the image above, in [-lx/2, lx/2)
+  double rate = 0.0;    //!< gdot, the imposed strain rate
+
+  double area() const { return lx * ly; }
+  //! Velocity jump across the boundary, gdot L_y(t).
+  double velocity_jump() const { return rate * ly; }
+  //! Imposed flow u_x(y) = gdot (y - L_y/2).
+  double flow(double y) const { return rate * (y - 0.5 * ly); }
+
+  //! Minimum image of the displacement (dx, dy) = r_j - r_i, in place. Returns the image index
+  //! s in {-1, 0, 1}: the image used is r_j + s (delta, L_y); its x velocity is v_j + s gdot L_y.
+  int minimum_image(double& dx, double& dy) const {
+    int s = 0;
+    if (dy > 0.5 * ly) {
+      dy -= ly;
+      dx -= offset;
+      s = -1;
+    } else if (dy < -0.5 * ly) {
+      dy += ly;
+      dx += offset;
+      s = 1;
+    }
+    // dx is within (-2 lx, 2 lx) here; two folds bring it into [-lx/2, lx/2].
+    for (int k = 0; k < 2; ++k) {
+      if (dx > 0.5 * lx)
+        dx -= lx;
+      else if (dx < -0.5 * lx)
+        dx += lx;
+    }
+    return s;
+  }
+
+  //! The displacement r_j - r_i and relative velocity v_j - v_i of the nearest image of j,
+  //! with the image's x velocity shifted by s gdot L_y.
+  void pair(double xi, double yi, double vxi, double vyi, double xj, double yj, double vxj,
+            double vyj, double& dx, double& dy, double& dvx, double& dvy) const {
+    dx = xj - xi;
+    dy = yj - yi;
+    const int s = minimum_image(dx, dy);
+    dvx = vxj + s * velocity_jump() - vxi;
+    dvy = vyj - vyi;
+  }
+
+  //! Advances the offset by gdot L_y dt, kept in [-lx/2, lx/2).
+  void advance_offset(double dt) {
+    offset += rate * ly * dt;
+    offset -= lx * std::floor(offset / lx + 0.5);
+  }
+
+  //! Maps a point back into [0, lx) x [0, ly) and applies the velocity jump when it crosses the
+  //! y boundary. Returns the lattice shift applied, (sx, sy) to add to any companion point.
+  void wrap(double& x, double& y, double& vx, double& shift_x, double& shift_y) const {
+    shift_x = 0.0;
+    shift_y = 0.0;
+    if (y >= ly) {
+      y -= ly;
+      x -= offset;
+      vx -= velocity_jump();
+      shift_x -= offset;
+      shift_y -= ly;
+    } else if (y < 0.0) {
+      y += ly;
+      x += offset;
+      vx += velocity_jump();
+      shift_x += offset;
+      shift_y += ly;
+    }
+    for (int k = 0; k < 2; ++k) {
+      if (x >= lx) {
+        x -= lx;
+        shift_x -= lx;
+      } else if (x < 0.0) {
+        x += lx;
+        shift_x += lx;
+      }
+    }
+    if (y >= ly) y = std::nextafter(ly, 0.0);  // y + ly rounded up onto ly
+    if (x >= lx) x = std::nextafter(lx, 0.0);
+  }
+};
+
+}  // namespace md

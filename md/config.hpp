@@ -1,0 +1,19 @@
+// md/config.hpp -- the MD tools' configuration: documented defaults and validated structs.
+#pragma once
+
+#include <string>
+
+#include "core/config.hpp"
+#include "md/engine.hpp"
+#include "md/protocols.hpp"
+
+namespace md {
+
+//! The [md] and [aging] sections (aging.kind = log) with every key documented.
+std::string default_toml();
+//! Engine parameters from [md] (barostat from md.barostat: "normal" or "none"), validated.
+Params params_from_config(const core::Config& cfg);
+PrepareSpec prepare_from_config(const core::Config& cfg);
+ShearSpec shear_from_config(const core::Config& cfg);
+
+}  // namespace md

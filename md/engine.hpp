@@ -1,0 +1,191 @@
+// md/engine.hpp -- 2D soft-disk molecular dynamics with contact aging under Lees-Edwards shear.
+//
+// Equations of motion (unit masses), for every pair in contact (d < S = R_i + R_j):
+//   m dv_i/dt = sum_j [ (V_el'(d) + G(tau_ij) V_ag'(d)) n_ij + C (v_j - v_i) ] - gamma (v_i - u(y_i))
+// with the terms of evaluators.hpp, tau_ij the age of the contact (time since d first fell
+// below S; restarted when the pair separates; frozen when aging is frozen), u the imposed flow
+// and gamma an optional background drag (preparation only; 0 during shear).
+//
+// Integrator: velocity Verlet. The dissipative forces at t + dt are evaluated with the
+// half-step velocities v(t + dt/2) (the usual treatment, also that of LAMMPS): explicit, one
+// force pass per step, exact for the conservative part (time-reversible, symplectic), first
+// order in dt for the O(C) dissipative part.
+//
+// Stress (paper / Cauchy convention, tension positive, sigma_ab = (1/A) sum_pairs f_a (r_j - r_i)_b
+// with f the force on i from j, each pair once):
+//   interaction  sigma^int  from V_el + G V_ag (central; symmetric)
+//   dissipative  sigma^diss from the dashpot (not central: xy and yx differ)
+//   kinetic      sigma^kin_ab = -(1/A) sum_i m c_a c_b, c = v - u(y) the velocity relative to the flow
+// Pressures (positive under compression): p_aa = -(sigma^int + sigma^diss + sigma^kin)_aa.
+// The shear stress of the paper is sigma = sigma^int_xy (> 0 in steady shear).
+//
+// Barostat (optional): first-order relaxation of the cell,
+//   d ln L_y / dt = (p_yy - P) / (M tau_p)            (normal stress; L_x fixed)
+//   d ln L   / dt = ((p_xx + p_yy)/2 - P) / (M tau_p) (isotropic, both sides; preparation)
+// positions scaled affinely with the cell; M a modulus scale, so the relaxation time is about
+// tau_p M / M_true with M_true the packing's uniaxial (or bulk) modulus.
+//
+// Neighbours: a full Verlet list (each pair from both sides, each particle gathers its own
+// force, so results do not depend on the thread count) built from a cell list with cutoff
+// S + skin. Rebuilt when 2 max|non-affine displacement| + (accumulated strain + |ln of the
+// cell scaling|) * r_list reaches the skin; particles are sorted by cell at each rebuild.
+// Contact ages live in the list entries; a rebuild carries them over by a sorted merge.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "aging/aging.hpp"
+#include "core/error.hpp"
+#include "md/box.hpp"
+#include "md/evaluators.hpp"
+
+namespace md {
+
+enum class Barostat : int { none = 0, normal = 1, isotropic = 2 };
+
+//! Parameters of the engine (validated by validate(); inner code trusts them).
+struct Params {
+  double dt = 0.01;            //!< time step
+  double damping = 0.3;        //!< C of the contact dashpot
+  double v0 = 0.01;            //!< depth V0 of the aging well
+  double alpha = 0.99;         //!< inner edge of the aging well, in units of S
+  double skin = 0.5;           //!< Verlet skin
+  double drag = 0.0;           //!< background drag gamma on v - u(y) (preparation)
+  Barostat barostat = Barostat::none;
+  double pressure = 0.2;       //!< target P of the barostat
+  double barostat_tau = 10.0;  //!< tau_p
+  double barostat_modulus = 4.0;  //!< M, a modulus scale (see header)
+  // instability detection
+  double max_step_move = 0.2;  //!< largest |v dt| allowed in one step
+  double min_distance_ratio = 0.5;  //!< smallest d/S allowed for a pair in contact (0: off)
+
+  //! Throws core::Error naming the key (prefix + field) of the first invalid value.
+  void validate(const std::string& prefix = "md.") const;
+};
+
+//! Particles in structure-of-arrays form. Positions lie in [0, lx) x [0, ly).
+struct Particles {
+  std::vector<double> x, y, vx, vy, fx, fy, radius;
+  std::vector<std::int32_t> id;      //!< original index (stable across sorting)
+  std::vector<std::uint8_t> tracer;  //!< 1 for tracer particles
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+};
+
+//! A stress tensor in the paper's convention (see header). xy = sum f_x dy, yx = sum f_y dx.
+struct Tensor {
+  double xx = 0.0, xy = 0.0, yx = 0.0, yy = 0.0;
+};
+
+//! What one step measures (from the force pass and the second half kick).
+struct StepObservables {
+  Tensor interaction, dissipative, kinetic;
+  std::int64_t contacts = 0;       //!< pairs with d < S
+  double kinetic_energy = 0.0;     //!< (1/2) sum m c^2, c relative to the flow
+  double min_distance_ratio = 1.0; //!< smallest d/S among contacts
+  double p_xx() const { return -(interaction.xx + dissipative.xx + kinetic.xx); }
+  double p_yy() const { return -(interaction.yy + dissipative.yy + kinetic.yy); }
+};
+
+//! Costlier observables, computed on demand from the current state (no state change).
+struct Analysis {
+  double potential_energy = 0.0;  //!< sum over pairs of V_el + G V_ag
+  double kinetic_energy = 0.0;    //!< (1/2) sum m v^2 (lab frame)
+  double mean_g = 0.0;            //!< mean G(tau) over contacts
+  std::int64_t contacts = 0;
+  std::vector<double> g_tot;      //!< per particle (current order): mean G over its contacts
+};
+
+//! Raised when the integration becomes unstable; the message names the step and a likely cause.
+class InstabilityError : public core::Error {
+ public:
+  using core::Error::Error;
+};
+
+//! Rough largest stable time step of velocity Verlet for the stiffest contact:
+//! dt_max = sqrt(2 / k_max), k_max = 2 + G_max * 6 V0 / ((1 - alpha) S_min)^2 (pair of reduced
+//! mass 1/2, omega^2 = 2 k_max); g_max is the largest G expected, s_min the smallest R_i + R_j.
+double stable_dt_estimate(const Params& p, double g_max, double s_min);
+
+class Engine {
+ public:
+  //! Takes the particles (positions inside the box) and computes the initial forces; contacts
+  //! present now get age 0.
+  Engine(Params params, aging::Aging aging, Particles particles, LeesEdwardsBox box);
+
+  //! One velocity Verlet step (see header). Throws InstabilityError (state left as after the
+  //! failing step) on non-finite values, a too large move or an overlap beyond the limit.
+  void step();
+
+  const Params& params() const { return params_; }
+  //! Changes the parameters between steps (validated by the caller).
+  void set_params(const Params& p);
+  const aging::Aging& aging() const { return aging_; }
+  void set_aging(const aging::Aging& a) { aging_ = a; }
+  const Particles& particles() const { return p_; }
+  Particles& mutable_particles() { return p_; }
+  const LeesEdwardsBox& box() const { return box_; }
+  //! Sets the strain rate (the velocity jump follows at once).
+  void set_rate(double rate) { box_.rate = rate; }
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  double strain() const { return strain_; }  //!< int gdot dt since construction
+  const StepObservables& last() const { return obs_; }
+  std::int64_t rebuilds() const { return rebuilds_; }
+
+  //! Recomputes forces, stress and the neighbour list from scratch (after editing particles);
+  //! contact ages are kept for pairs still in contact.
+  void refresh();
+  //! Energies, mean G and per-particle G_tot from the current state.
+  Analysis analyze(bool per_particle = false) const;
+
+  //! Ages of the contacts, as (id_i, id_j, age) with id_i < id_j, sorted (for tests and output).
+  struct Contact {
+    std::int32_t i, j;
+    double age;
+  };
+  std::vector<Contact> contacts() const;
+  //! Neighbour-list pairs (i < j, current indices), for tests.
+  std::vector<std::pair<std::int32_t, std::int32_t>> list_pairs() const;
+  //! Sets the age of every current contact (md forces --age).
+  void set_all_ages(double age);
+
+  //! Bytes of memory held per particle (arrays, lists, cells), for the memory budget.
+  double bytes_per_particle() const;
+
+  //! Binary state (everything needed for an exact continuation), without header or checksum.
+  void save_state(std::string& out) const;
+  static Engine load_state(const std::string& in, const aging::Aging& aging);
+
+ private:
+  Engine() = default;
+  void build_list(bool sort);
+  void compute_forces_and_kick(double age_dt, bool kick);
+  bool needs_rebuild(double max_disp2) const;
+  std::string advice() const;
+
+  Params params_;
+  aging::Aging aging_;
+  Particles p_;
+  LeesEdwardsBox box_;
+  double time_ = 0.0;
+  std::int64_t step_ = 0;
+  double strain_ = 0.0;
+
+  // neighbour list (CSR, full) and the contact age of each entry (< 0: not in contact)
+  std::vector<std::int32_t> nbr_start_, nbr_;
+  std::vector<double> age_;
+  // Verlet bookkeeping: reference positions advected by the affine flow since the last build
+  std::vector<double> refx_, refy_;
+  double strain_since_build_ = 0.0;
+  double log_scale_since_build_ = 0.0;
+  double list_cutoff_max_ = 0.0;  //!< 2 R_max + skin
+  std::int64_t rebuilds_ = 0;
+
+  StepObservables obs_;
+};
+
+}  // namespace md

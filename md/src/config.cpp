@@ -1,0 +1,96 @@
+// md/src/config.cpp -- [md] keys and their conversion into validated parameter structs.
+#include "md/config.hpp"
+
+#include "aging/aging.hpp"
+#include "core/error.hpp"
+
+namespace md {
+
+std::string default_toml() {
+  return R"([md]
+# Tier 3: 2D soft disks (radii uniform in [0.8, 1.2]) with contact aging, Lees-Edwards shear.
+n = 3000                 # md prepare: number of disks
+dt = 0.01                # time step (velocity Verlet); stable below ~sqrt(2/k_max), see docs/md.md
+rate = 0.002             # imposed strain rate gdot (md shear)
+strain = 1.0             # md shear: total strain from the start of shearing
+time = 0.0               # md shear: if > 0, shear for this time instead of md.strain
+pressure = 0.2           # target pressure P (preparation) and normal stress p_yy (shear barostat)
+v0 = 0.01                # depth V0 of the aging well (0: no attraction)
+alpha = 0.99             # inner edge of the aging well in units of R_i + R_j, in (0, 1)
+damping = 0.3            # C of the contact dashpot -C (v_i - v_j)
+skin = 0.5               # Verlet-list skin
+barostat = "normal"      # md shear: "normal" (L_y holds p_yy = P, L_x fixed) or "none" (fixed volume)
+barostat_tau = 10.0      # barostat time tau_p: d ln L_y/dt = (p_yy - P)/(M tau_p)
+barostat_modulus = 4.0   # barostat modulus scale M (relaxation time ~ tau_p M / M_true)
+max_step_move = 0.2      # instability: largest displacement allowed in one step
+min_distance_ratio = 0.5 # instability: smallest d/(R_i+R_j) allowed in a contact (0: off)
+sample_every = 100       # md shear: steps between rows of trace.csv
+snapshot_every = 0       # md shear: steps between snapshots (0: only the last)
+checkpoint_every = 100000  # md shear: steps between checkpoints (0: only at the end or on a signal)
+prep_phi0 = 0.8          # md prepare: packing fraction of the random start
+prep_drag = 0.1          # md prepare: background drag on the velocities
+prep_tau = 5.0           # md prepare: isotropic barostat time
+prep_max_steps = 300000  # md prepare: give up (with a warning) after this many steps
+prep_pressure_tol = 0.002  # md prepare: settled when |p - P| < tol P ...
+prep_energy_tol = 1e-5   # ... and the potential energy changes by < tol (relative) per 1000 steps ...
+prep_ke_tol = 1e-9       # ... and the kinetic energy per disk is below this
+)" + aging::default_toml("log");
+}
+
+Params params_from_config(const core::Config& cfg) {
+  Params p;
+  p.dt = cfg.get_double("md.dt");
+  p.damping = cfg.get_double("md.damping");
+  p.v0 = cfg.get_double("md.v0");
+  p.alpha = cfg.get_double("md.alpha");
+  p.skin = cfg.get_double("md.skin");
+  p.pressure = cfg.get_double("md.pressure");
+  p.barostat_tau = cfg.get_double("md.barostat_tau");
+  p.barostat_modulus = cfg.get_double("md.barostat_modulus");
+  p.max_step_move = cfg.get_double("md.max_step_move");
+  p.min_distance_ratio = cfg.get_double("md.min_distance_ratio");
+  const std::string b = cfg.get_string("md.barostat");
+  if (b == "normal")
+    p.barostat = Barostat::normal;
+  else if (b == "none")
+    p.barostat = Barostat::none;
+  else
+    throw core::Error("md.barostat = \"" + b + "\" is unknown: must be \"normal\" or \"none\"");
+  p.validate("md.");
+  const double rate = cfg.get_double("md.rate");
+  if (!(rate >= 0.0)) throw core::Error("md.rate must be >= 0");
+  return p;
+}
+
+PrepareSpec prepare_from_config(const core::Config& cfg) {
+  PrepareSpec s;
+  s.phi0 = cfg.get_double("md.prep_phi0");
+  s.drag = cfg.get_double("md.prep_drag");
+  s.tau = cfg.get_double("md.prep_tau");
+  s.max_steps = cfg.get_int("md.prep_max_steps");
+  s.pressure_tol = cfg.get_double("md.prep_pressure_tol");
+  s.energy_tol = cfg.get_double("md.prep_energy_tol");
+  s.ke_tol = cfg.get_double("md.prep_ke_tol");
+  if (!(s.phi0 > 0.05 && s.phi0 < 1.2)) throw core::Error("md.prep_phi0 must be in (0.05, 1.2)");
+  if (!(s.drag >= 0.0)) throw core::Error("md.prep_drag must be >= 0");
+  if (!(s.tau > 0.0)) throw core::Error("md.prep_tau must be > 0");
+  if (s.max_steps < 1000) throw core::Error("md.prep_max_steps must be >= 1000");
+  if (cfg.get_int("md.n") < 10) throw core::Error("md.n must be >= 10");
+  return s;
+}
+
+ShearSpec shear_from_config(const core::Config& cfg) {
+  ShearSpec s;
+  s.strain = cfg.get_double("md.strain");
+  s.time = cfg.get_double("md.time");
+  s.sample_every = cfg.get_int("md.sample_every");
+  s.snapshot_every = cfg.get_int("md.snapshot_every");
+  s.checkpoint_every = cfg.get_int("md.checkpoint_every");
+  if (!(s.strain > 0.0) && !(s.time > 0.0)) throw core::Error("md.strain must be > 0 (or md.time > 0)");
+  if (s.sample_every < 1) throw core::Error("md.sample_every must be >= 1");
+  if (s.snapshot_every < 0) throw core::Error("md.snapshot_every must be >= 0");
+  if (s.checkpoint_every < 0) throw core::Error("md.checkpoint_every must be >= 0");
+  return s;
+}
+
+}  // namespace md

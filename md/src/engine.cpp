@@ -1,0 +1,669 @@
+// md/src/engine.cpp -- neighbour lists, the force pass, velocity Verlet, barostat, state I/O.
+#include "md/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "core/threads.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace md {
+
+namespace {
+
+// Fixed block size of the deterministic reductions: each block is summed in index order and
+// blocks are summed in block order, whatever the thread count.
+constexpr std::size_t kBlock = 256;
+
+int nthreads() { return std::max(1, core::threads()); }
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+void Params::validate(const std::string& prefix) const {
+  auto need = [&](bool ok, const char* key, const char* what) {
+    if (!ok) throw core::Error(prefix + key + " " + what);
+  };
+  need(std::isfinite(dt) && dt > 0.0, "dt", "must be > 0");
+  need(std::isfinite(damping) && damping >= 0.0, "damping", "must be >= 0");
+  need(std::isfinite(v0) && v0 >= 0.0, "v0", "must be >= 0");
+  need(std::isfinite(alpha) && alpha > 0.0 && alpha < 1.0, "alpha", "must be in (0, 1)");
+  need(std::isfinite(skin) && skin > 0.0, "skin", "must be > 0");
+  need(std::isfinite(drag) && drag >= 0.0, "drag", "must be >= 0");
+  need(std::isfinite(pressure) && pressure > 0.0, "pressure", "must be > 0");
+  need(std::isfinite(barostat_tau) && barostat_tau > 0.0, "barostat_tau", "must be > 0");
+  need(std::isfinite(barostat_modulus) && barostat_modulus > 0.0, "barostat_modulus", "must be > 0");
+  need(std::isfinite(max_step_move) && max_step_move > 0.0, "max_step_move", "must be > 0");
+  need(min_distance_ratio >= 0.0 && min_distance_ratio < 1.0, "min_distance_ratio", "must be in [0, 1)");
+}
+
+void Particles::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &radius}) v->assign(n, 0.0);
+  id.resize(n);
+  std::iota(id.begin(), id.end(), 0);
+  tracer.assign(n, 0);
+}
+
+double stable_dt_estimate(const Params& p, double g_max, double s_min) {
+  AgingWell w{p.v0, p.alpha};
+  const double k = 2.0 + g_max * w.max_curvature(s_min);
+  return std::sqrt(2.0 / k);
+}
+
+// ---------------------------------------------------------------------------------------------
+Engine::Engine(Params params, aging::Aging aging, Particles particles, LeesEdwardsBox box)
+    : params_(params), aging_(std::move(aging)), p_(std::move(particles)), box_(box) {
+  const std::size_t n = p_.size();
+  if (p_.radius.size() != n || p_.vx.size() != n || p_.id.size() != n)
+    throw core::Error("md: particle arrays of unequal length");
+  p_.fx.assign(n, 0.0);
+  p_.fy.assign(n, 0.0);
+  if (p_.tracer.size() != n) p_.tracer.assign(n, 0);
+  box_.offset -= box_.lx * std::floor(box_.offset / box_.lx + 0.5);
+  for (std::size_t i = 0; i < n; ++i) {
+    double sx, sy;
+    box_.wrap(p_.x[i], p_.y[i], p_.vx[i], sx, sy);
+  }
+  age_.clear();
+  build_list(true);
+  compute_forces_and_kick(0.0, false);
+}
+
+void Engine::set_params(const Params& p) {
+  const bool cutoff_changed = p.skin != params_.skin;
+  params_ = p;
+  if (cutoff_changed) build_list(true);
+}
+
+void Engine::refresh() {
+  double rmax = 0.0;
+  for (double r : p_.radius) rmax = std::max(rmax, r);
+  (void)rmax;
+  build_list(true);
+  compute_forces_and_kick(0.0, false);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Neighbour list: cell list with cells at least r_list wide, each particle searching the three
+// cell rows around it; rows across the y boundary are searched at the x shifted by the offset.
+void Engine::build_list(bool sort) {
+  const std::size_t n = p_.size();
+  double rmax = 0.0;
+  for (double r : p_.radius) rmax = std::max(rmax, r);
+  const double rc = 2.0 * rmax + params_.skin;
+  list_cutoff_max_ = rc;
+  const int ncx = static_cast<int>(std::floor(box_.lx / rc));
+  const int ncy = static_cast<int>(std::floor(box_.ly / rc));
+  if (ncx < 3 || ncy < 3)
+    throw core::Error("md: the box (" + num(box_.lx) + " x " + num(box_.ly) +
+                      ") is smaller than three neighbour cells of width 2 R_max + skin = " + num(rc) +
+                      "; use more particles");
+  const double wx = box_.lx / ncx, wy = box_.ly / ncy;
+  const int ncell = ncx * ncy;
+
+  auto cell_of = [&](double x, double y) {
+    int cx = std::min(static_cast<int>(x / wx), ncx - 1);
+    int cy = std::min(static_cast<int>(y / wy), ncy - 1);
+    cx = std::max(cx, 0);
+    cy = std::max(cy, 0);
+    return cy * ncx + cx;
+  };
+
+  // Old contacts, to carry their ages over: (i, j, age) in current indices.
+  struct Old {
+    std::int32_t i, j;
+    double age;
+  };
+  std::vector<Old> old;
+  if (!age_.empty()) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
+        if (age_[k] >= 0.0) old.push_back({static_cast<std::int32_t>(i), nbr_[k], age_[k]});
+  }
+
+  // Counting sort by cell (stable in index).
+  std::vector<std::int32_t> cell(n);
+  std::vector<std::int32_t> cell_start(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell[i] = cell_of(p_.x[i], p_.y[i]);
+    ++cell_start[cell[i] + 1];
+  }
+  for (int c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  std::vector<std::int32_t> order(n);
+  {
+    std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fill[cell[i]]++] = static_cast<std::int32_t>(i);
+  }
+  std::vector<std::int32_t> cell_members;  // particle indices by cell (after sorting: identity)
+  if (sort) {
+    // Permute every per-particle array into cell order.
+    auto permute = [&](auto& v) {
+      auto tmp = v;
+      for (std::size_t k = 0; k < n; ++k) v[k] = tmp[order[k]];
+    };
+    permute(p_.x), permute(p_.y), permute(p_.vx), permute(p_.vy), permute(p_.fx), permute(p_.fy);
+    permute(p_.radius), permute(p_.id), permute(p_.tracer);
+    std::vector<std::int32_t> inv(n);
+    for (std::size_t k = 0; k < n; ++k) inv[order[k]] = static_cast<std::int32_t>(k);
+    for (auto& o : old) o.i = inv[o.i], o.j = inv[o.j];
+    cell_members.resize(n);
+    std::iota(cell_members.begin(), cell_members.end(), 0);
+  } else {
+    cell_members = order;
+  }
+
+  // Candidate rows, each sorted by neighbour index.
+  std::size_t cap = 32;
+  std::vector<std::int32_t> tmp;
+  std::vector<std::int32_t> count(n);
+  const double skin = params_.skin;
+  const int nt = nthreads();
+  for (;;) {
+    tmp.assign(n * cap, 0);
+    bool overflow = false;
+#pragma omp parallel for schedule(static) num_threads(nt) reduction(|| : overflow)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = p_.x[i], yi = p_.y[i], ri = p_.radius[i];
+      const int cyi = std::min(static_cast<int>(yi / wy), ncy - 1);
+      std::int32_t* row = &tmp[i * cap];
+      std::size_t m = 0;
+      for (int dyc = -1; dyc <= 1; ++dyc) {
+        int cy = cyi + dyc;
+        double xc = xi;  // x at which to search the row
+        if (cy >= ncy) {
+          cy -= ncy;
+          xc = xi - box_.offset;  // row 0 seen above: images at x + offset
+        } else if (cy < 0) {
+          cy += ncy;
+          xc = xi + box_.offset;  // top row seen below: images at x - offset
+        }
+        const int cx0 = static_cast<int>(std::floor((xc - rc) / wx));
+        const int cx1 = static_cast<int>(std::floor((xc + rc) / wx));
+        for (int cxr = cx0; cxr <= cx1; ++cxr) {
+          int cx = cxr % ncx;
+          if (cx < 0) cx += ncx;
+          const int c = cy * ncx + cx;
+          for (std::int32_t q = cell_start[c]; q < cell_start[c + 1]; ++q) {
+            const std::int32_t j = cell_members[q];
+            if (static_cast<std::size_t>(j) == i) continue;
+            double dx = p_.x[j] - xi, dy = p_.y[j] - yi;
+            box_.minimum_image(dx, dy);
+            const double cut = ri + p_.radius[j] + skin;
+            if (dx * dx + dy * dy < cut * cut) {
+              if (m < cap) row[m] = j;
+              ++m;
+            }
+          }
+        }
+      }
+      if (m > cap) overflow = true;
+      count[i] = static_cast<std::int32_t>(m);
+      if (m <= cap) std::sort(row, row + m);
+    }
+    if (!overflow) break;
+    cap *= 2;
+  }
+
+  nbr_start_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) nbr_start_[i + 1] = nbr_start_[i] + count[i];
+  nbr_.resize(nbr_start_[n]);
+  age_.assign(nbr_start_[n], -1.0);
+#pragma omp parallel for schedule(static) num_threads(nt)
+  for (std::size_t i = 0; i < n; ++i)
+    std::copy_n(&tmp[i * cap], count[i], nbr_.begin() + nbr_start_[i]);
+
+  // Carry the ages over: old contacts grouped by i and sorted by j, merged with the new rows.
+  if (!old.empty()) {
+    std::sort(old.begin(), old.end(), [](const Old& a, const Old& b) {
+      return a.i != b.i ? a.i < b.i : a.j < b.j;
+    });
+    std::size_t q = 0;
+    for (std::size_t i = 0; i < n && q < old.size(); ++i) {
+      std::int32_t k = nbr_start_[i];
+      const std::int32_t kend = nbr_start_[i + 1];
+      while (q < old.size() && old[q].i == static_cast<std::int32_t>(i)) {
+        while (k < kend && nbr_[k] < old[q].j) ++k;
+        if (k < kend && nbr_[k] == old[q].j) age_[k] = old[q].age;
+        ++q;  // a contact missing from the new list cannot happen (it is within S < S + skin)
+      }
+    }
+  }
+
+  refx_.assign(p_.x.begin(), p_.x.end());
+  refy_.assign(p_.y.begin(), p_.y.end());
+  strain_since_build_ = 0.0;
+  log_scale_since_build_ = 0.0;
+  ++rebuilds_;
+}
+
+bool Engine::needs_rebuild(double max_disp2) const {
+  const double affine = (std::abs(strain_since_build_) + log_scale_since_build_) * list_cutoff_max_;
+  return 2.0 * std::sqrt(max_disp2) + affine >= 0.98 * params_.skin;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The force pass: for every particle, gather the forces of its neighbours (full list); update
+// the contact clocks; accumulate the pair stress per block. Then the second half kick and the
+// kinetic stress. age_dt is the time by which existing contacts age (0 on a recomputation).
+namespace {
+
+struct BlockSums {
+  double ixx = 0, ixy = 0, iyx = 0, iyy = 0;  // interaction: sum f_a d_b (full list: twice)
+  double dxx = 0, dxy = 0, dyx = 0, dyy = 0;  // dissipative
+  double kxx = 0, kxy = 0, kyy = 0, ke = 0;   // kinetic (second half kick)
+  double min_ratio2 = 1.0;
+  std::int64_t contacts = 0;  // full list: twice
+  char pad[64];
+};
+
+struct ForceArgs {
+  const double *x, *y, *vx, *vy, *r;
+  double *fx, *fy;
+  const std::int32_t *start, *nbr;
+  double* age;
+  LeesEdwardsBox box;
+  double c, drag, v0, alpha, age_dt;
+  const aging::Aging* aging;
+  double g_const;  // G when the law is constant
+};
+
+template <int kAging>  // 0: no attraction, 1: constant G, 2: G(age) from the law
+void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s) {
+  const double lx = a.box.lx, ly = a.box.ly, hlx = 0.5 * lx, hly = 0.5 * ly;
+  const double off = a.box.offset, jump = a.box.velocity_jump(), rate = a.box.rate;
+  const double c = a.c;
+  const double one_m_alpha = 1.0 - a.alpha, one_p_alpha = 1.0 + a.alpha;
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double xi = a.x[i], yi = a.y[i], vxi = a.vx[i], vyi = a.vy[i], ri = a.r[i];
+    double fxi = 0.0, fyi = 0.0;
+    double ixx = 0, ixy = 0, iyy = 0, dxx = 0, dxy = 0, dyx = 0, dyy = 0;
+    double min_ratio2 = s.min_ratio2;
+    std::int64_t nc = 0;
+    const std::int32_t k1 = a.start[i + 1];
+    for (std::int32_t k = a.start[i]; k < k1; ++k) {
+      const std::int32_t j = a.nbr[k];
+      double dx = a.x[j] - xi, dy = a.y[j] - yi;
+      double vjx = a.vx[j];
+      if (dy > hly) {
+        dy -= ly;
+        dx -= off;
+        vjx -= jump;
+      } else if (dy < -hly) {
+        dy += ly;
+        dx += off;
+        vjx += jump;
+      }
+      if (dx > hlx)
+        dx -= lx;
+      else if (dx < -hlx)
+        dx += lx;
+      if (dx > hlx)
+        dx -= lx;
+      else if (dx < -hlx)
+        dx += lx;
+      const double r2 = dx * dx + dy * dy;
+      const double sij = ri + a.r[j];
+      const double s2 = sij * sij;
+      if (r2 >= s2) {
+        a.age[k] = -1.0;
+        continue;
+      }
+      const double agek = a.age[k];
+      const double age = agek < 0.0 ? 0.0 : agek + a.age_dt;
+      a.age[k] = age;
+      const double d = std::sqrt(r2);
+      double dvdd = 2.0 * (d - sij);  // SoftDiskElastic
+      if constexpr (kAging > 0) {
+        if (d > a.alpha * sij) {  // AgingWell blend zone
+          const double w = one_m_alpha * sij;
+          const double u = (one_p_alpha * sij - 2.0 * d) / w;
+          const double g = kAging == 1 ? a.g_const : a.aging->value(age);
+          dvdd += g * 1.5 * a.v0 * (1.0 - u * u) / w;
+        }
+      }
+      const double fr = dvdd / d;
+      const double fxc = fr * dx, fyc = fr * dy;
+      const double fxd = c * (vjx - vxi), fyd = c * (a.vy[j] - vyi);  // ContactDashpot
+      fxi += fxc + fxd;
+      fyi += fyc + fyd;
+      ixx += fxc * dx;
+      ixy += fxc * dy;
+      iyy += fyc * dy;
+      dxx += fxd * dx;
+      dxy += fxd * dy;
+      dyx += fyd * dx;
+      dyy += fyd * dy;
+      min_ratio2 = std::min(min_ratio2, r2 / s2);
+      ++nc;
+    }
+    if (a.drag > 0.0) {
+      fxi -= a.drag * (vxi - rate * (yi - hly));
+      fyi -= a.drag * vyi;
+    }
+    a.fx[i] = fxi;
+    a.fy[i] = fyi;
+    s.ixx += ixx, s.ixy += ixy, s.iyx += ixy, s.iyy += iyy;
+    s.dxx += dxx, s.dxy += dxy, s.dyx += dyx, s.dyy += dyy;
+    s.min_ratio2 = min_ratio2;
+    s.contacts += nc;
+  }
+}
+
+}  // namespace
+
+void Engine::compute_forces_and_kick(double age_dt, bool kick) {
+  const std::size_t n = p_.size();
+  const std::size_t nb = (n + kBlock - 1) / kBlock;
+  std::vector<BlockSums> sums(nb);
+  ForceArgs a{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
+              p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), age_.data(),
+              box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
+              age_dt,       &aging_,          0.0};
+  int mode = 2;
+  if (params_.v0 == 0.0) {
+    mode = 0;
+  } else if (aging_.is_constant()) {
+    a.g_const = aging_.value(0.0);
+    mode = a.g_const == 0.0 ? 0 : 1;
+  }
+  const double half = 0.5 * params_.dt;
+  const double rate = box_.rate, hly = 0.5 * box_.ly;
+  const int nt = nthreads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+    BlockSums& s = sums[b];
+    if (mode == 0)
+      force_range<0>(a, i0, i1, s);
+    else if (mode == 1)
+      force_range<1>(a, i0, i1, s);
+    else
+      force_range<2>(a, i0, i1, s);
+    // second half kick (unit mass) and kinetic stress relative to the flow
+    double kxx = 0, kxy = 0, kyy = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (kick) {
+        p_.vx[i] += half * p_.fx[i];
+        p_.vy[i] += half * p_.fy[i];
+      }
+      const double cx = p_.vx[i] - rate * (p_.y[i] - hly), cy = p_.vy[i];
+      kxx += cx * cx;
+      kxy += cx * cy;
+      kyy += cy * cy;
+    }
+    s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
+  }
+  BlockSums t;
+  for (const auto& s : sums) {
+    t.ixx += s.ixx, t.ixy += s.ixy, t.iyx += s.iyx, t.iyy += s.iyy;
+    t.dxx += s.dxx, t.dxy += s.dxy, t.dyx += s.dyx, t.dyy += s.dyy;
+    t.kxx += s.kxx, t.kxy += s.kxy, t.kyy += s.kyy, t.ke += s.ke;
+    t.min_ratio2 = std::min(t.min_ratio2, s.min_ratio2);
+    t.contacts += s.contacts;
+  }
+  const double inv_a = 1.0 / box_.area();
+  const double h = 0.5 * inv_a;  // the full list counts each pair twice
+  obs_.interaction = {h * t.ixx, h * t.ixy, h * t.iyx, h * t.iyy};
+  obs_.dissipative = {h * t.dxx, h * t.dxy, h * t.dyx, h * t.dyy};
+  obs_.kinetic = {-inv_a * t.kxx, -inv_a * t.kxy, -inv_a * t.kxy, -inv_a * t.kyy};
+  obs_.kinetic_energy = t.ke;
+  obs_.contacts = t.contacts / 2;
+  obs_.min_distance_ratio = std::sqrt(t.min_ratio2);
+}
+
+// ---------------------------------------------------------------------------------------------
+void Engine::step() {
+  const std::size_t n = p_.size();
+  const double dt = params_.dt, half = 0.5 * dt;
+
+  // Cell update for this step: barostat scaling from the stress at t, offset advance.
+  double sx = 1.0, sy = 1.0;
+  if (params_.barostat != Barostat::none) {
+    const double p = params_.barostat == Barostat::normal ? obs_.p_yy()
+                                                          : 0.5 * (obs_.p_xx() + obs_.p_yy());
+    double rate_ln = (p - params_.pressure) / (params_.barostat_modulus * params_.barostat_tau);
+    rate_ln = std::clamp(rate_ln * dt, -1e-3, 1e-3);
+    sy = std::exp(rate_ln);
+    if (params_.barostat == Barostat::isotropic) sx = sy;
+    box_.ly *= sy;
+    box_.lx *= sx;
+    log_scale_since_build_ += std::abs(rate_ln) * (params_.barostat == Barostat::isotropic ? 2.0 : 1.0);
+  }
+  box_.advance_offset(dt);
+  const double rdt = box_.rate * dt;
+  strain_since_build_ += rdt;
+  strain_ += rdt;
+  const double hly = 0.5 * box_.ly;
+
+  // Half kick, drift, affine scaling, wrap; advect the reference points with the affine flow.
+  double max_move2 = 0.0, max_disp2 = 0.0;
+  const LeesEdwardsBox box = box_;
+  const int nt = nthreads();
+#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : max_move2, max_disp2)
+  for (std::size_t i = 0; i < n; ++i) {
+    double vx = p_.vx[i] + half * p_.fx[i];
+    double vy = p_.vy[i] + half * p_.fy[i];
+    const double mx = vx * dt, my = vy * dt;
+    const double m2 = mx * mx + my * my;
+    if (!(m2 <= max_move2)) max_move2 = std::isnan(m2) ? std::numeric_limits<double>::infinity() : m2;
+    double x = (p_.x[i] + mx) * sx, y = (p_.y[i] + my) * sy;
+    double ry = refy_[i] * sy;
+    double rx = refx_[i] * sx + rdt * (ry - hly);
+    double shx, shy;
+    box.wrap(x, y, vx, shx, shy);
+    rx += shx;
+    ry += shy;
+    p_.x[i] = x, p_.y[i] = y, p_.vx[i] = vx, p_.vy[i] = vy;
+    refx_[i] = rx, refy_[i] = ry;
+    const double ex = x - rx, ey = y - ry;
+    max_disp2 = std::max(max_disp2, ex * ex + ey * ey);
+  }
+  const double lim = params_.max_step_move;
+  if (!(max_move2 <= lim * lim)) {
+    throw InstabilityError(
+        "md: unstable at step " + std::to_string(step_ + 1) + " (t = " + num(time_ + dt) + "): " +
+        (std::isfinite(max_move2) ? "a particle moved " + num(std::sqrt(max_move2)) +
+                                        " in one step (limit md.max_step_move = " + num(lim) + ")"
+                                  : std::string("non-finite positions or velocities")) +
+        ". " + advice());
+  }
+  if (needs_rebuild(max_disp2)) build_list(true);
+
+  compute_forces_and_kick(aging_.frozen ? 0.0 : dt, true);
+  time_ += dt;
+  ++step_;
+  if (!std::isfinite(obs_.kinetic_energy) || !std::isfinite(obs_.interaction.xy) ||
+      !std::isfinite(obs_.interaction.yy))
+    throw InstabilityError("md: unstable at step " + std::to_string(step_) + " (t = " + num(time_) +
+                           "): non-finite forces or velocities. " + advice());
+  if (params_.min_distance_ratio > 0.0 && obs_.min_distance_ratio < params_.min_distance_ratio)
+    throw InstabilityError("md: unstable at step " + std::to_string(step_) + " (t = " + num(time_) +
+                           "): two disks overlap to d/(R_i+R_j) = " + num(obs_.min_distance_ratio) +
+                           " (limit md.min_distance_ratio = " + num(params_.min_distance_ratio) +
+                           "). " + advice());
+}
+
+std::string Engine::advice() const {
+  double rmin = 1e300;
+  for (double r : p_.radius) rmin = std::min(rmin, r);
+  double gmax = 0.0;
+  if (params_.v0 > 0.0) {
+    double amax = 0.0;
+    for (double a : age_) amax = std::max(amax, a);
+    gmax = std::max(aging_.value(amax), aging_.value(0.0));
+  }
+  const double est = stable_dt_estimate(params_, gmax, 2.0 * rmin);
+  std::string s = "Likely cause: the time step dt = " + num(params_.dt);
+  if (params_.dt > 0.5 * est)
+    s += " is too large for the stiffest contact (estimate: stable below about " + num(est) +
+         " with V0 = " + num(params_.v0) + ", alpha = " + num(params_.alpha) + ", G up to " +
+         num(gmax) + "; the attractive zone's stiffness grows as G V0/(1-alpha)^2)";
+  else
+    s += " looks small enough (stable estimate " + num(est) +
+         "); check the strain rate, the pressure or the starting configuration";
+  return s + ". Reduce md.dt and resume from the last good checkpoint.";
+}
+
+// ---------------------------------------------------------------------------------------------
+Analysis Engine::analyze(bool per_particle) const {
+  Analysis r;
+  const std::size_t n = p_.size();
+  const SoftDiskElastic el;
+  const AgingWell well{params_.v0, params_.alpha};
+  if (per_particle) r.g_tot.assign(n, 0.0);
+  double sum_g = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    r.kinetic_energy += 0.5 * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);
+    double gi = 0.0;
+    int ci = 0;
+    for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+      if (age_[k] < 0.0) continue;
+      const std::int32_t j = nbr_[k];
+      const double g = aging_.value(age_[k]);
+      gi += g;
+      ++ci;
+      if (static_cast<std::size_t>(j) < i) continue;  // each pair once below
+      double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+      box_.minimum_image(dx, dy);
+      const double d = std::sqrt(dx * dx + dy * dy), s = p_.radius[i] + p_.radius[j];
+      r.potential_energy += el.evaluate(d, s).energy;
+      if (params_.v0 > 0.0) r.potential_energy += g * well.evaluate(d, s).energy;
+      sum_g += g;
+      ++r.contacts;
+    }
+    if (per_particle) r.g_tot[i] = ci ? gi / ci : 0.0;
+  }
+  r.mean_g = r.contacts ? sum_g / static_cast<double>(r.contacts) : 0.0;
+  return r;
+}
+
+std::vector<Engine::Contact> Engine::contacts() const {
+  std::vector<Contact> c;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
+      if (age_[k] >= 0.0 && p_.id[i] < p_.id[nbr_[k]]) c.push_back({p_.id[i], p_.id[nbr_[k]], age_[k]});
+  std::sort(c.begin(), c.end(), [](const Contact& a, const Contact& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  return c;
+}
+
+std::vector<std::pair<std::int32_t, std::int32_t>> Engine::list_pairs() const {
+  std::vector<std::pair<std::int32_t, std::int32_t>> v;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
+      if (static_cast<std::int32_t>(i) < nbr_[k]) v.emplace_back(static_cast<std::int32_t>(i), nbr_[k]);
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+void Engine::set_all_ages(double age) {
+  for (auto& a : age_)
+    if (a >= 0.0) a = age;
+  compute_forces_and_kick(0.0, false);
+}
+
+double Engine::bytes_per_particle() const {
+  const double n = static_cast<double>(std::max<std::size_t>(1, p_.size()));
+  double b = 0;
+  b += 9.0 * sizeof(double) * p_.x.capacity();  // x y vx vy fx fy radius refx refy
+  b += sizeof(std::int32_t) * p_.id.capacity() + p_.tracer.capacity();
+  b += sizeof(std::int32_t) * (nbr_start_.capacity() + nbr_.capacity()) + sizeof(double) * age_.capacity();
+  return b / n;
+}
+
+// ---------------------------------------------------------------------------------------------
+// State serialization: plain little-endian PODs and length-prefixed arrays.
+namespace {
+
+template <class T>
+void put(std::string& s, const T& v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vec(std::string& s, const std::vector<T>& v) {
+  put<std::uint64_t>(s, v.size());
+  s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+struct Reader {
+  const std::string& s;
+  std::size_t pos = 0;
+  template <class T>
+  T get() {
+    if (pos + sizeof(T) > s.size()) throw core::Error("md: checkpoint state is truncated");
+    T v;
+    std::memcpy(&v, s.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  template <class T>
+  void get_vec(std::vector<T>& v, std::uint64_t expect = ~0ull) {
+    const auto n = get<std::uint64_t>();
+    if ((expect != ~0ull && n != expect) || n > (s.size() - pos) / sizeof(T))
+      throw core::Error("md: checkpoint state is inconsistent (array length)");
+    v.resize(n);
+    std::memcpy(v.data(), s.data() + pos, n * sizeof(T));
+    pos += n * sizeof(T);
+  }
+};
+
+}  // namespace
+
+void Engine::save_state(std::string& out) const {
+  out.clear();
+  put(out, params_);
+  put(out, box_);
+  put(out, time_), put(out, step_), put(out, strain_);
+  put(out, strain_since_build_), put(out, log_scale_since_build_), put(out, list_cutoff_max_);
+  put(out, rebuilds_);
+  put(out, obs_);
+  put_vec(out, p_.x), put_vec(out, p_.y), put_vec(out, p_.vx), put_vec(out, p_.vy);
+  put_vec(out, p_.fx), put_vec(out, p_.fy), put_vec(out, p_.radius), put_vec(out, p_.id);
+  put_vec(out, p_.tracer);
+  put_vec(out, refx_), put_vec(out, refy_);
+  put_vec(out, nbr_start_), put_vec(out, nbr_), put_vec(out, age_);
+}
+
+Engine Engine::load_state(const std::string& in, const aging::Aging& aging) {
+  Engine e;
+  e.aging_ = aging;
+  Reader r{in};
+  e.params_ = r.get<Params>();
+  e.box_ = r.get<LeesEdwardsBox>();
+  e.time_ = r.get<double>(), e.step_ = r.get<std::int64_t>(), e.strain_ = r.get<double>();
+  e.strain_since_build_ = r.get<double>(), e.log_scale_since_build_ = r.get<double>();
+  e.list_cutoff_max_ = r.get<double>();
+  e.rebuilds_ = r.get<std::int64_t>();
+  e.obs_ = r.get<StepObservables>();
+  r.get_vec(e.p_.x);
+  const std::uint64_t n = e.p_.x.size();
+  r.get_vec(e.p_.y, n), r.get_vec(e.p_.vx, n), r.get_vec(e.p_.vy, n), r.get_vec(e.p_.fx, n);
+  r.get_vec(e.p_.fy, n), r.get_vec(e.p_.radius, n), r.get_vec(e.p_.id, n), r.get_vec(e.p_.tracer, n);
+  r.get_vec(e.refx_, n), r.get_vec(e.refy_, n);
+  r.get_vec(e.nbr_start_, n + 1), r.get_vec(e.nbr_), r.get_vec(e.age_);
+  if (r.pos != in.size()) throw core::Error("md: checkpoint state has trailing bytes");
+  if (e.nbr_.size() != e.age_.size() || e.nbr_start_.empty() ||
+      static_cast<std::size_t>(e.nbr_start_.back()) != e.nbr_.size())
+    throw core::Error("md: checkpoint state is inconsistent (neighbour list)");
+  for (auto j : e.nbr_)
+    if (j < 0 || static_cast<std::uint64_t>(j) >= n)
+      throw core::Error("md: checkpoint state is inconsistent (neighbour index)");
+  e.params_.validate("checkpoint md.");
+  return e;
+}
+
+}  // namespace md
