@@ -1,3 +1,15 @@
-# pt_model: placeholder until the tier is built (an empty interface library keeps the CLI linking).
-add_library(pt_model INTERFACE)
-target_link_libraries(pt_model INTERFACE aging core)
+# pt_model: tier 1, the aging Prandtl-Tomlinson model (landscape, model, solvers, drivers).
+add_library(pt_model
+  params.cpp
+  landscape.cpp
+  model.cpp
+  cvode.cpp
+  propagator.cpp
+  solver.cpp
+  drivers.cpp
+  workprecision.cpp)
+target_include_directories(pt_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pt_model
+  PUBLIC aging core
+  PRIVATE GSL::gsl SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared agingshear_warnings)
