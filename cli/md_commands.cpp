@@ -1,15 +1,322 @@
-// cli/md_commands.cpp -- the `agingshear md` tools (not yet built).
+// cli/md_commands.cpp -- the `agingshear md` tools: prepare, shear, forces, export-lammps.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "aging/aging.hpp"
 #include "cli/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/plot.hpp"
+#include "core/progress.hpp"
+#include "core/run_info.hpp"
+#include "core/signals.hpp"
+#include "core/threads.hpp"
+#include "md/config.hpp"
+#include "md/engine.hpp"
+#include "md/io.hpp"
+#include "md/protocols.hpp"
+
+namespace fs = std::filesystem;
 
 namespace cli {
+namespace {
+
+std::string step_name(std::int64_t step) {
+  std::ostringstream s;
+  s << std::setw(9) << std::setfill('0') << step;
+  return s.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) { core::write_file_atomic(path, text); }
+
+std::string xyz_text(const md::Engine& e) {
+  std::ostringstream s;
+  md::write_xyz(s, e);
+  return s.str();
+}
+
+// ---- md prepare ----------------------------------------------------------------------------
+void run_prepare(const RunOptions& opt) {
+  auto cfg = resolve_config(md::default_toml(), opt);
+  core::RunInfo info("md prepare", cfg, opt.seed, core::threads());
+  const md::Params params = md::params_from_config(cfg);
+  const md::PrepareSpec spec = md::prepare_from_config(cfg);
+  const auto n = static_cast<std::size_t>(cfg.get_int("md.n"));
+  const fs::path out = opt.out;
+  core::install_stop_handler();
+  core::RandomStream rng(opt.seed);
+  core::Progress progress("md prepare", static_cast<double>(spec.max_steps), opt.quiet, "steps");
+  core::CsvWriter log(out / "prepare.csv", {"step", "pressure", "p_xx", "p_yy", "potential_energy",
+                                            "kinetic_energy", "phi", "l"});
+  md::Particles p;
+  md::LeesEdwardsBox box;
+  const auto r = md::prepare_packing(n, params, spec, rng, p, box, [&](const md::Engine& e, const md::Analysis& a) {
+    progress.set(static_cast<double>(e.step_count()));
+    const auto& o = e.last();
+    log.row({double(e.step_count()), 0.5 * (o.p_xx() + o.p_yy()), o.p_xx(), o.p_yy(),
+             a.potential_energy / double(n), o.kinetic_energy / double(n),
+             md::packing_fraction(e.particles(), e.box()), e.box().lx});
+  });
+  progress.finish();
+  log.commit();
+  std::ostringstream xyz;
+  md::write_xyz(xyz, p, box, 0.0, 0, 0.0, {});
+  write_text(out / "packing.xyz", xyz.str());
+  std::ostringstream lmp;
+  md::write_lammps_data(lmp, p, box);
+  write_text(out / "packing.data", lmp.str());
+  info.result("settled", r.settled);
+  info.result("steps", r.steps);
+  info.result("pressure", r.pressure);
+  info.result("packing_fraction", r.phi);
+  info.result("potential_energy_per_disk", r.potential_energy);
+  info.result("kinetic_energy_per_disk", r.kinetic_energy);
+  info.result("l", box.lx);
+  info.write(out);
+  core::plot("md_snapshot.py", {(out / "packing.xyz").string(), (out / "packing.png").string()});
+  if (!r.settled)
+    core::warn("md prepare: not settled after " + std::to_string(r.steps) + " steps (pressure " +
+               std::to_string(r.pressure) + "); raise md.prep_max_steps or loosen the tolerances");
+  core::info("md prepare: " + std::to_string(n) + " disks at p = " + std::to_string(r.pressure) +
+             ", phi = " + std::to_string(r.phi) + " after " + std::to_string(r.steps) + " steps -> " +
+             (out / "packing.xyz").string());
+}
+
+// ---- md shear ------------------------------------------------------------------------------
+// The file behind --from: a checkpoint, a packing/snapshot (.xyz) or a folder holding one.
+fs::path resolve_from(const fs::path& from) {
+  if (fs::is_directory(from)) {
+    for (const char* name : {"checkpoint.bin", "packing.xyz", "last.xyz"})
+      if (fs::exists(from / name)) return from / name;
+    throw core::Error("--from " + from.string() + ": folder holds no checkpoint.bin, packing.xyz or last.xyz");
+  }
+  if (!fs::exists(from)) throw core::Error("--from " + from.string() + ": no such file or folder");
+  return from;
+}
+
+class ShearFiles : public md::ShearObserver {
+ public:
+  ShearFiles(fs::path out, std::string meta, const md::Engine& e, bool quiet, std::int64_t last)
+      : out_(std::move(out)), meta_(std::move(meta)), progress_("md shear", double(last), quiet, "steps"),
+        first_(e.step_count()) {}
+
+  void sample(const md::Engine& e, const md::Analysis& a) override {
+    const auto& o = e.last();
+    const double n = double(e.particles().size());
+    rows_.push_back({e.time(), e.strain(), o.interaction.xy, o.p_xx(), o.p_yy(), e.box().ly,
+                     double(o.contacts), a.mean_g, o.kinetic_energy / n, o.dissipative.xy,
+                     o.dissipative.yx, o.kinetic.xy, o.interaction.xx, o.interaction.yy, e.box().offset,
+                     double(e.step_count())});
+    progress_.set(double(e.step_count()));
+  }
+  void snapshot(const md::Engine& e) override {
+    write_text(out_ / ("snap_" + step_name(e.step_count()) + ".xyz"), xyz_text(e));
+  }
+  void checkpoint(const md::Engine& e, const std::string& state) override {
+    md::write_checkpoint(out_ / "checkpoint.bin", meta_, state);
+    write_trace();
+    write_text(out_ / "last.xyz", xyz_text(e));
+  }
+  void unstable(const std::string& good) override {
+    md::write_checkpoint(out_ / "checkpoint.bin", meta_, good);
+    write_trace();
+  }
+  void write_trace() {
+    std::ostringstream s;
+    s << "t,strain,sigma_xy,p_xx,p_yy,l_y,contacts,mean_g,kinetic,sigma_xy_diss,sigma_yx_diss,"
+         "sigma_xy_kin,sigma_xx,sigma_yy,offset,step\n";
+    for (const auto& r : rows_) {
+      for (std::size_t k = 0; k < r.size(); ++k) s << (k ? "," : "") << core::format_double(r[k]);
+      s << "\n";
+    }
+    write_text(out_ / "trace.csv", s.str());
+  }
+  void finish() { progress_.finish(); }
+  std::size_t rows() const { return rows_.size(); }
+
+ private:
+  fs::path out_;
+  std::string meta_;
+  core::Progress progress_;
+  std::int64_t first_;
+  std::vector<std::vector<double>> rows_;
+};
+
+void run_shear(const RunOptions& opt, const std::string& from_arg) {
+  const fs::path from = resolve_from(from_arg);
+  const bool resume = md::is_checkpoint(from);
+  md::CheckpointData ck;
+  core::Config cfg = resolve_config(md::default_toml(), opt);
+  if (resume) {
+    // The checkpoint's configuration, then the user's file and --set on top.
+    ck = md::read_checkpoint(from);
+    cfg = core::Config::from_defaults(md::default_toml());
+    cfg.merge_text(ck.meta, "checkpoint " + from.string());
+    if (!opt.config_file.empty()) cfg.merge_file(opt.config_file);
+    for (const auto& s : opt.sets) cfg.set(s);
+  }
+  core::RunInfo info("md shear", cfg, opt.seed, core::threads());
+  md::Params params = md::params_from_config(cfg);
+  const md::ShearSpec spec = md::shear_from_config(cfg);
+  const aging::Aging ag = aging::from_config(cfg, 0.0);
+  const double rate = cfg.get_double("md.rate");
+  const fs::path out = opt.out;
+
+  auto make_engine = [&]() {
+    if (resume) {
+      md::Engine e = md::Engine::load_state(ck.state, ag);
+      e.set_params(params);
+      e.set_rate(rate);
+      return e;
+    }
+    const md::Snapshot s = md::read_xyz(from);
+    return md::start_shear(s.particles, s.box, params, ag, rate);
+  };
+  md::Engine e = make_engine();
+  const std::int64_t last = md::target_steps(spec, params.dt, rate);
+  if (e.step_count() >= last)
+    core::warn("md shear: the checkpoint is already at step " + std::to_string(e.step_count()) +
+               " >= the target " + std::to_string(last) + "; raise md.strain or md.time");
+  core::install_stop_handler();
+  ShearFiles files(out, cfg.to_toml(), e, opt.quiet, last);
+  md::ShearEnd end;
+  try {
+    end = md::run_shear(e, spec, files);
+  } catch (const md::InstabilityError& err) {
+    files.finish();
+    throw core::Error(std::string(err.what()) + " (last good state written to " +
+                      (out / "checkpoint.bin").string() + ")");
+  }
+  files.finish();
+  info.result("from", from.string());
+  info.result("resumed", resume);
+  info.result("steps", e.step_count());
+  info.result("strain", e.strain());
+  info.result("rebuilds", e.rebuilds());
+  info.result("stopped", end == md::ShearEnd::stopped);
+  info.result("bytes_per_particle", e.bytes_per_particle());
+  info.write(out);
+  core::plot("md_trace.py", {(out / "trace.csv").string(), (out / "trace.png").string()});
+  core::plot("md_snapshot.py", {(out / "last.xyz").string(), (out / "last.png").string()});
+  if (end == md::ShearEnd::stopped)
+    core::info("md shear: stopped at step " + std::to_string(e.step_count()) + "; resume with `agingshear md shear --from " +
+               (out / "checkpoint.bin").string() + " --out DIR`");
+  else
+    core::info("md shear: " + std::to_string(e.step_count()) + " steps, strain " + std::to_string(e.strain()) +
+               " -> " + (out / "trace.csv").string());
+}
+
+// ---- md forces -----------------------------------------------------------------------------
+void run_forces(const RunOptions& opt, const std::string& in, const std::shared_ptr<double>& age) {
+  auto cfg = resolve_config(md::default_toml(), opt);
+  core::RunInfo info("md forces", cfg, opt.seed, core::threads());
+  md::Params params = md::params_from_config(cfg);
+  params.barostat = md::Barostat::none;
+  params.min_distance_ratio = 0.0;
+  const aging::Aging ag = aging::from_config(cfg, 0.0);
+  const md::Snapshot s = md::read_xyz(resolve_from(in));
+  const fs::path out = opt.out;
+  auto engine = [&](double damping) {
+    md::Params q = params;
+    q.damping = damping;
+    md::Engine e(q, ag, s.particles, s.box);
+    if (!std::isnan(*age)) e.set_all_ages(*age);
+    return e;
+  };
+  const md::Engine ei = engine(0.0);             // interaction forces only
+  const md::Engine et = engine(params.damping);  // plus the dashpot, with the snapshot's velocities
+  const auto& pi = ei.particles();
+  const auto& pt = et.particles();
+  const std::size_t n = pi.size();
+  std::vector<std::size_t> ki(n), kt(n);
+  for (std::size_t k = 0; k < n; ++k) ki[pi.id[k]] = k, kt[pt.id[k]] = k;
+  core::CsvWriter f(out / "forces.csv", {"id", "fx", "fy", "fx_total", "fy_total"});
+  for (std::size_t i = 0; i < n; ++i)
+    f.row({double(i), pi.fx[ki[i]], pi.fy[ki[i]], pt.fx[kt[i]], pt.fy[kt[i]]});
+  f.commit();
+  const auto& o = ei.last();
+  const auto& ot = et.last();
+  core::CsvWriter st(out / "stress.csv", {"sigma_xx", "sigma_xy", "sigma_yy", "sigma_yx", "sigma_xy_diss",
+                                          "sigma_yx_diss", "sigma_xx_kin", "sigma_xy_kin", "sigma_yy_kin",
+                                          "p_xx", "p_yy", "contacts"});
+  st.row({o.interaction.xx, o.interaction.xy, o.interaction.yy, o.interaction.yx, ot.dissipative.xy,
+          ot.dissipative.yx, o.kinetic.xx, o.kinetic.xy, o.kinetic.yy, ot.p_xx(), ot.p_yy(), double(o.contacts)});
+  st.commit();
+  info.result("in", in);
+  info.result("contacts", o.contacts);
+  info.result("sigma_xy", o.interaction.xy);
+  info.write(out);
+  core::info("md forces: " + std::to_string(n) + " disks, " + std::to_string(o.contacts) + " contacts -> " +
+             (out / "forces.csv").string() + ", " + (out / "stress.csv").string());
+}
+
+// ---- md export-lammps ----------------------------------------------------------------------
+void run_export(const std::string& in, const std::string& file) {
+  const fs::path src = resolve_from(in);
+  md::Particles p;
+  md::LeesEdwardsBox box;
+  if (md::is_checkpoint(src)) {
+    const auto ck = md::read_checkpoint(src);
+    const md::Engine e = md::Engine::load_state(ck.state, aging::Aging{aging::Constant{0.0}, false});
+    p = e.particles();
+    box = e.box();
+  } else {
+    const md::Snapshot s = md::read_xyz(src);
+    p = s.particles;
+    box = s.box;
+  }
+  std::ostringstream lmp;
+  md::write_lammps_data(lmp, p, box);
+  write_text(file, lmp.str());
+  core::info("md export-lammps: " + std::to_string(p.size()) + " disks -> " + file);
+}
+
+}  // namespace
 
 void register_md(CLI::App& app) {
-  (void)app;
+  auto* group = app.add_subcommand("md", "Tier 3: molecular dynamics of soft disks with contact aging");
+  group->require_subcommand(1);
+
+  auto* prep = group->add_subcommand(
+      "prepare", "Random disks compressed to md.pressure (aging off) until settled: packing.xyz, packing.data");
+  auto popt = add_run_options(prep, "runs/md-prepare");
+  prep->callback([popt] { run_prepare(*popt); });
+
+  auto* shear = group->add_subcommand(
+      "shear", "Shear a packing or resume a checkpoint: trace.csv, snapshots, checkpoint.bin, last.png");
+  auto sopt = add_run_options(shear, "runs/md-shear");
+  auto from = std::make_shared<std::string>();
+  shear->add_option("--from", *from, "A packing (.xyz), a checkpoint (.bin) or a folder holding one")->required();
+  shear->callback([sopt, from] { run_shear(*sopt, *from); });
+
+  auto* forces = group->add_subcommand(
+      "forces", "Per-particle forces (forces.csv) and stress (stress.csv) of one configuration");
+  auto fopt = add_run_options(forces, "runs/md-forces");
+  auto in = std::make_shared<std::string>();
+  auto age = std::make_shared<double>(std::nan(""));
+  forces->add_option("--in", *in, "Snapshot (extended XYZ) or a folder holding one")->required();
+  forces->add_option("--age", *age, "Give every contact this age (default: 0, newly formed)");
+  forces->callback([fopt, in, age] { run_forces(*fopt, *in, age); });
+
+  auto* exp = group->add_subcommand("export-lammps", "Write a configuration as a LAMMPS data file (atom_style sphere)");
+  auto ein = std::make_shared<std::string>();
+  auto eout = std::make_shared<std::string>("packing.data");
+  exp->add_option("--in", *ein, "Packing, snapshot or checkpoint (or a folder holding one)")->required();
+  exp->add_option("--out", *eout, "Output data file")->capture_default_str();
+  exp->callback([ein, eout] { run_export(*ein, *eout); });
+
+  add_print_defaults(group, "md", md::default_toml());
 }
 
 void demo_steps_md(std::vector<std::vector<std::string>>& steps, const std::string& out_root) {
-  (void)steps;
-  (void)out_root;
+  const std::string prep = out_root + "/md-prepare", shear = out_root + "/md-shear";
+  steps.push_back({"md", "prepare", "--out", prep, "--set", "md.n=400"});
+  steps.push_back({"md", "shear", "--from", prep, "--out", shear, "--set", "md.rate=0.01", "--set",
+                   "md.strain=1.0", "--set", "md.sample_every=50"});
 }
 
 }  // namespace cli

@@ -29,7 +29,9 @@
 // force, so results do not depend on the thread count) built from a cell list with cutoff
 // S + skin. Rebuilt when 2 max|non-affine displacement| + (accumulated strain + |ln of the
 // cell scaling|) * r_list reaches the skin; particles are sorted by cell at each rebuild.
-// Contact ages live in the list entries; a rebuild carries them over by a sorted merge.
+// Contact clocks live in the list entries (the formation time on an aging clock that stops when
+// aging is frozen, so only openings and formations write them); a rebuild carries them over by a
+// sorted merge on particle indices, no hash lookups.
 #pragma once
 
 #include <cstdint>
@@ -85,7 +87,7 @@ struct StepObservables {
   Tensor interaction, dissipative, kinetic;
   std::int64_t contacts = 0;       //!< pairs with d < S
   double kinetic_energy = 0.0;     //!< (1/2) sum m c^2, c relative to the flow
-  double min_distance_ratio = 1.0; //!< smallest d/S among contacts
+  double min_distance_ratio = 1.0; //!< smallest d/S among contacts if below the limit, else 1
   double p_xx() const { return -(interaction.xx + dissipative.xx + kinetic.xx); }
   double p_yy() const { return -(interaction.yy + dissipative.yy + kinetic.yy); }
 };
@@ -163,9 +165,10 @@ class Engine {
  private:
   Engine() = default;
   void build_list(bool sort);
-  void compute_forces_and_kick(double age_dt, bool kick);
+  void compute_forces_and_kick(bool kick);
   bool needs_rebuild(double max_disp2) const;
   std::string advice() const;
+  double smallest_distance_ratio() const;
 
   Params params_;
   aging::Aging aging_;
@@ -175,9 +178,11 @@ class Engine {
   std::int64_t step_ = 0;
   double strain_ = 0.0;
 
-  // neighbour list (CSR, full) and the contact age of each entry (< 0: not in contact)
+  // neighbour list (CSR, full) and the contact clock of each entry: the aging-clock time at
+  // which the contact formed (+inf: not in contact); its age is aging_clock_ - formed_[k]
   std::vector<std::int32_t> nbr_start_, nbr_;
-  std::vector<double> age_;
+  std::vector<double> formed_;
+  double aging_clock_ = 0.0;  //!< advances by dt per step unless aging is frozen
   // Verlet bookkeeping: reference positions advected by the affine flow since the last build
   std::vector<double> refx_, refy_;
   double strain_since_build_ = 0.0;

@@ -21,6 +21,10 @@ namespace {
 // Fixed block size of the deterministic reductions: each block is summed in index order and
 // blocks are summed in block order, whatever the thread count.
 constexpr std::size_t kBlock = 256;
+// longest neighbour row (the force pass buffers whole rows)
+constexpr std::int32_t kMaxRow = 1024;
+// formed_ value of a list entry that is not in contact
+constexpr double kOpen = std::numeric_limits<double>::infinity();
 
 int nthreads() { return std::max(1, core::threads()); }
 
@@ -78,9 +82,9 @@ Engine::Engine(Params params, aging::Aging aging, Particles particles, LeesEdwar
     double sx, sy;
     box_.wrap(p_.x[i], p_.y[i], p_.vx[i], sx, sy);
   }
-  age_.clear();
+  formed_.clear();
   build_list(true);
-  compute_forces_and_kick(0.0, false);
+  compute_forces_and_kick(false);
 }
 
 void Engine::set_params(const Params& p) {
@@ -94,7 +98,7 @@ void Engine::refresh() {
   for (double r : p_.radius) rmax = std::max(rmax, r);
   (void)rmax;
   build_list(true);
-  compute_forces_and_kick(0.0, false);
+  compute_forces_and_kick(false);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -129,10 +133,10 @@ void Engine::build_list(bool sort) {
     double age;
   };
   std::vector<Old> old;
-  if (!age_.empty()) {
+  if (!formed_.empty()) {
     for (std::size_t i = 0; i < n; ++i)
       for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
-        if (age_[k] >= 0.0) old.push_back({static_cast<std::int32_t>(i), nbr_[k], age_[k]});
+        if (formed_[k] != kOpen) old.push_back({static_cast<std::int32_t>(i), nbr_[k], formed_[k]});
   }
 
   // Counting sort by cell (stable in index).
@@ -219,9 +223,15 @@ void Engine::build_list(bool sort) {
   }
 
   nbr_start_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) nbr_start_[i + 1] = nbr_start_[i] + count[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (count[i] > kMaxRow)
+      throw core::Error("md: disk " + std::to_string(p_.id[i]) + " has " + std::to_string(count[i]) +
+                        " neighbours within R_i + R_j + skin (more than " + std::to_string(kMaxRow) +
+                        "): the configuration is degenerate");
+    nbr_start_[i + 1] = nbr_start_[i] + count[i];
+  }
   nbr_.resize(nbr_start_[n]);
-  age_.assign(nbr_start_[n], -1.0);
+  formed_.assign(nbr_start_[n], kOpen);
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (std::size_t i = 0; i < n; ++i)
     std::copy_n(&tmp[i * cap], count[i], nbr_.begin() + nbr_start_[i]);
@@ -237,7 +247,7 @@ void Engine::build_list(bool sort) {
       const std::int32_t kend = nbr_start_[i + 1];
       while (q < old.size() && old[q].i == static_cast<std::int32_t>(i)) {
         while (k < kend && nbr_[k] < old[q].j) ++k;
-        if (k < kend && nbr_[k] == old[q].j) age_[k] = old[q].age;
+        if (k < kend && nbr_[k] == old[q].j) formed_[k] = old[q].age;
         ++q;  // a contact missing from the new list cannot happen (it is within S < S + skin)
       }
     }
@@ -265,7 +275,7 @@ struct BlockSums {
   double ixx = 0, ixy = 0, iyx = 0, iyy = 0;  // interaction: sum f_a d_b (full list: twice)
   double dxx = 0, dxy = 0, dyx = 0, dyy = 0;  // dissipative
   double kxx = 0, kxy = 0, kyy = 0, ke = 0;   // kinetic (second half kick)
-  double min_ratio2 = 1.0;
+  std::int64_t too_close = 0;  // contacts with d/S below the limit
   std::int64_t contacts = 0;  // full list: twice
   char pad[64];
 };
@@ -274,111 +284,181 @@ struct ForceArgs {
   const double *x, *y, *vx, *vy, *r;
   double *fx, *fy;
   const std::int32_t *start, *nbr;
-  double* age;
+  double* formed;
   LeesEdwardsBox box;
-  double c, drag, v0, alpha, age_dt;
+  double c, drag, v0, alpha, clock;
   const aging::Aging* aging;
   double g_const;  // G when the law is constant
+  double tau0, g0; // the logarithmic law, inlined
+  double min_ratio2;  // (md.min_distance_ratio)^2
 };
 
-template <int kAging>  // 0: no attraction, 1: constant G, 2: G(age) from the law
-void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s) {
+// The force pass works on batches of particles. Pass A, over all list entries of the batch:
+// minimum-image separation, relative velocity (image velocity shifted across the boundary), and
+// a branch-free compaction of the entries in contact (d < S) into buffers; the clocks of contacts
+// that opened are reset and those of new contacts started (rare, so the branches predict well).
+// Pass B, element-wise over the buffered contacts (vectorised: see contact_math): d, the
+// repulsion's radial factor. Pass C, scalar and in list order (so sums do not depend on
+// anything but the state): the aging term in its blend zone, the dashpot, the per-particle force
+// and the stress sums.
+constexpr int kBuf = 1024;
+
+struct ContactBuffer {
+  alignas(64) double dx[kBuf], dy[kBuf], r2[kBuf], s[kBuf], dvx[kBuf], dvy[kBuf], d[kBuf], fr[kBuf];
+  std::int32_t k[kBuf];
+};
+
+// fr = V_el'(d)/d = 2 (d - S)/d, d = sqrt(r2): element-wise, compiled for AVX2 where the CPU has
+// it (same IEEE results as the SSE2 clone: no FMA contraction, no reassociation).
+#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void contact_math(int m, const double* __restrict r2, const double* __restrict s,
+                  double* __restrict d, double* __restrict fr) {
+  for (int q = 0; q < m; ++q) {
+    const double dq = std::sqrt(r2[q]);
+    d[q] = dq;
+    fr[q] = 2.0 * (dq - s[q]) / dq;
+  }
+}
+
+template <int kAging>  // 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
+void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, ContactBuffer& B) {
   const double lx = a.box.lx, ly = a.box.ly, hlx = 0.5 * lx, hly = 0.5 * ly;
   const double off = a.box.offset, jump = a.box.velocity_jump(), rate = a.box.rate;
-  const double c = a.c;
-  const double one_m_alpha = 1.0 - a.alpha, one_p_alpha = 1.0 + a.alpha;
-  for (std::size_t i = i0; i < i1; ++i) {
-    const double xi = a.x[i], yi = a.y[i], vxi = a.vx[i], vyi = a.vy[i], ri = a.r[i];
-    double fxi = 0.0, fyi = 0.0;
-    double ixx = 0, ixy = 0, iyy = 0, dxx = 0, dxy = 0, dyx = 0, dyy = 0;
-    double min_ratio2 = s.min_ratio2;
-    std::int64_t nc = 0;
-    const std::int32_t k1 = a.start[i + 1];
-    for (std::int32_t k = a.start[i]; k < k1; ++k) {
-      const std::int32_t j = a.nbr[k];
-      double dx = a.x[j] - xi, dy = a.y[j] - yi;
-      double vjx = a.vx[j];
-      if (dy > hly) {
-        dy -= ly;
-        dx -= off;
-        vjx -= jump;
-      } else if (dy < -hly) {
-        dy += ly;
-        dx += off;
-        vjx += jump;
-      }
-      if (dx > hlx)
-        dx -= lx;
-      else if (dx < -hlx)
-        dx += lx;
-      if (dx > hlx)
-        dx -= lx;
-      else if (dx < -hlx)
-        dx += lx;
-      const double r2 = dx * dx + dy * dy;
-      const double sij = ri + a.r[j];
-      const double s2 = sij * sij;
-      if (r2 >= s2) {
-        a.age[k] = -1.0;
-        continue;
-      }
-      const double agek = a.age[k];
-      const double age = agek < 0.0 ? 0.0 : agek + a.age_dt;
-      a.age[k] = age;
-      const double d = std::sqrt(r2);
-      double dvdd = 2.0 * (d - sij);  // SoftDiskElastic
-      if constexpr (kAging > 0) {
-        if (d > a.alpha * sij) {  // AgingWell blend zone
-          const double w = one_m_alpha * sij;
-          const double u = (one_p_alpha * sij - 2.0 * d) / w;
-          const double g = kAging == 1 ? a.g_const : a.aging->value(age);
-          dvdd += g * 1.5 * a.v0 * (1.0 - u * u) / w;
+  const double c = a.c, clock = a.clock, alpha = a.alpha, v0 = a.v0;
+  const double one_m_alpha = 1.0 - alpha, one_p_alpha = 1.0 + alpha;
+  const double* __restrict x = a.x;
+  const double* __restrict y = a.y;
+  const double* __restrict vx = a.vx;
+  const double* __restrict vy = a.vy;
+  const double* __restrict r = a.r;
+  const std::int32_t* __restrict nbr = a.nbr;
+  const std::int32_t* __restrict start = a.start;
+  double* __restrict formed = a.formed;
+  double ixx = 0, ixy = 0, iyy = 0, dxx = 0, dxy = 0, dyx = 0, dyy = 0;
+  const double lim2 = a.min_ratio2;
+  std::int64_t nc = 0, too_close = 0;
+  static_assert(kBlock <= kBuf, "a block's particles index cnt");
+  std::int32_t cnt[kBuf];
+  std::size_t i = i0;
+  while (i < i1) {
+    // pass A over as many particles as fit in the buffer (rows are at most kBuf long)
+    const std::size_t ib = i;
+    int m = 0;
+    for (; i < i1; ++i) {
+      const std::int32_t kb = start[i], ke = start[i + 1];
+      if (m + (ke - kb) > kBuf) break;
+      const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i];
+      const int m0 = m;
+      for (std::int32_t k = kb; k < ke; ++k) {
+        const std::int32_t j = nbr[k];
+        double dx = x[j] - xi, dy = y[j] - yi;
+        double jv = 0.0;
+        if (dy > hly) {
+          dy -= ly;
+          dx -= off;
+          jv = -jump;
+        } else if (dy < -hly) {
+          dy += ly;
+          dx += off;
+          jv = jump;
         }
+        if (dx > hlx)
+          dx -= lx;
+        else if (dx < -hlx)
+          dx += lx;
+        if (dx > hlx)
+          dx -= lx;
+        else if (dx < -hlx)
+          dx += lx;
+        const double r2 = dx * dx + dy * dy;
+        const double sij = ri + r[j];
+        const bool touch = r2 < sij * sij;
+        const double f0 = formed[k];
+        if (touch != (f0 != kOpen)) formed[k] = touch ? clock : kOpen;  // formed or opened
+        B.dx[m] = dx, B.dy[m] = dy, B.r2[m] = r2, B.s[m] = sij;
+        B.dvx[m] = vx[j] + jv - vxi, B.dvy[m] = vy[j] - vyi, B.k[m] = k;
+        m += touch;
       }
-      const double fr = dvdd / d;
-      const double fxc = fr * dx, fyc = fr * dy;
-      const double fxd = c * (vjx - vxi), fyd = c * (a.vy[j] - vyi);  // ContactDashpot
-      fxi += fxc + fxd;
-      fyi += fyc + fyd;
-      ixx += fxc * dx;
-      ixy += fxc * dy;
-      iyy += fyc * dy;
-      dxx += fxd * dx;
-      dxy += fxd * dy;
-      dyx += fyd * dx;
-      dyy += fyd * dy;
-      min_ratio2 = std::min(min_ratio2, r2 / s2);
-      ++nc;
+      cnt[i - ib] = m - m0;
     }
-    if (a.drag > 0.0) {
-      fxi -= a.drag * (vxi - rate * (yi - hly));
-      fyi -= a.drag * vyi;
+    const std::size_t iend = i;
+    contact_math(m, B.r2, B.s, B.d, B.fr);
+    // pass C, in list order
+    int q = 0;
+    for (std::size_t p = ib; p < iend; ++p) {
+      double fxi = 0.0, fyi = 0.0;
+      const int qe = q + cnt[p - ib];
+      for (; q < qe; ++q) {
+        const double dx = B.dx[q], dy = B.dy[q], sij = B.s[q];
+        double fr = B.fr[q];
+        if constexpr (kAging > 0) {
+          const double d = B.d[q];
+          if (d > alpha * sij) {  // AgingWell blend zone
+            const double w = one_m_alpha * sij;
+            const double u = (one_p_alpha * sij - 2.0 * d) / w;
+            double g;
+            if constexpr (kAging == 1) {
+              g = a.g_const;
+            } else {
+              const double age = clock - formed[B.k[q]];
+              if constexpr (kAging == 3)
+                g = a.g0 + std::log1p(age / a.tau0);
+              else
+                g = a.aging->value(age);
+            }
+            fr = (2.0 * (d - sij) + g * 1.5 * v0 * (1.0 - u * u) / w) / d;
+          }
+        }
+        const double fxc = fr * dx, fyc = fr * dy;
+        const double fxd = c * B.dvx[q], fyd = c * B.dvy[q];  // ContactDashpot
+        fxi += fxc + fxd;
+        fyi += fyc + fyd;
+        ixx += fxc * dx;
+        ixy += fxc * dy;
+        iyy += fyc * dy;
+        dxx += fxd * dx;
+        dxy += fxd * dy;
+        dyx += fyd * dx;
+        dyy += fyd * dy;
+        too_close += B.r2[q] < lim2 * (sij * sij);
+      }
+      if (a.drag > 0.0) {
+        fxi -= a.drag * (vx[p] - rate * (y[p] - hly));
+        fyi -= a.drag * vy[p];
+      }
+      a.fx[p] = fxi;
+      a.fy[p] = fyi;
     }
-    a.fx[i] = fxi;
-    a.fy[i] = fyi;
-    s.ixx += ixx, s.ixy += ixy, s.iyx += ixy, s.iyy += iyy;
-    s.dxx += dxx, s.dxy += dxy, s.dyx += dyx, s.dyy += dyy;
-    s.min_ratio2 = min_ratio2;
-    s.contacts += nc;
+    nc += m;
   }
+  s.ixx += ixx, s.ixy += ixy, s.iyx += ixy, s.iyy += iyy;
+  s.dxx += dxx, s.dxy += dxy, s.dyx += dyx, s.dyy += dyy;
+  s.too_close += too_close;
+  s.contacts += nc;
 }
 
 }  // namespace
 
-void Engine::compute_forces_and_kick(double age_dt, bool kick) {
+void Engine::compute_forces_and_kick(bool kick) {
   const std::size_t n = p_.size();
   const std::size_t nb = (n + kBlock - 1) / kBlock;
   std::vector<BlockSums> sums(nb);
   ForceArgs a{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
-              p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), age_.data(),
+              p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
               box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
-              age_dt,       &aging_,          0.0};
+              aging_clock_, &aging_,          0.0,          1.0,          0.0,
+              params_.min_distance_ratio * params_.min_distance_ratio};
   int mode = 2;
   if (params_.v0 == 0.0) {
     mode = 0;
   } else if (aging_.is_constant()) {
     a.g_const = aging_.value(0.0);
     mode = a.g_const == 0.0 ? 0 : 1;
+  } else if (const auto* l = std::get_if<aging::Logarithmic>(&aging_.law)) {
+    a.tau0 = l->tau0, a.g0 = l->g0;  // same expression as aging::value
+    mode = 3;
   }
   const double half = 0.5 * params_.dt;
   const double rate = box_.rate, hly = 0.5 * box_.ly;
@@ -387,12 +467,15 @@ void Engine::compute_forces_and_kick(double age_dt, bool kick) {
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     BlockSums& s = sums[b];
+    static thread_local ContactBuffer buf;
     if (mode == 0)
-      force_range<0>(a, i0, i1, s);
+      force_range<0>(a, i0, i1, s, buf);
     else if (mode == 1)
-      force_range<1>(a, i0, i1, s);
+      force_range<1>(a, i0, i1, s, buf);
+    else if (mode == 3)
+      force_range<3>(a, i0, i1, s, buf);
     else
-      force_range<2>(a, i0, i1, s);
+      force_range<2>(a, i0, i1, s, buf);
     // second half kick (unit mass) and kinetic stress relative to the flow
     double kxx = 0, kxy = 0, kyy = 0;
     for (std::size_t i = i0; i < i1; ++i) {
@@ -412,7 +495,7 @@ void Engine::compute_forces_and_kick(double age_dt, bool kick) {
     t.ixx += s.ixx, t.ixy += s.ixy, t.iyx += s.iyx, t.iyy += s.iyy;
     t.dxx += s.dxx, t.dxy += s.dxy, t.dyx += s.dyx, t.dyy += s.dyy;
     t.kxx += s.kxx, t.kxy += s.kxy, t.kyy += s.kyy, t.ke += s.ke;
-    t.min_ratio2 = std::min(t.min_ratio2, s.min_ratio2);
+    t.too_close += s.too_close;
     t.contacts += s.contacts;
   }
   const double inv_a = 1.0 / box_.area();
@@ -422,7 +505,7 @@ void Engine::compute_forces_and_kick(double age_dt, bool kick) {
   obs_.kinetic = {-inv_a * t.kxx, -inv_a * t.kxy, -inv_a * t.kxy, -inv_a * t.kyy};
   obs_.kinetic_energy = t.ke;
   obs_.contacts = t.contacts / 2;
-  obs_.min_distance_ratio = std::sqrt(t.min_ratio2);
+  obs_.min_distance_ratio = t.too_close ? smallest_distance_ratio() : 1.0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -483,7 +566,8 @@ void Engine::step() {
   }
   if (needs_rebuild(max_disp2)) build_list(true);
 
-  compute_forces_and_kick(aging_.frozen ? 0.0 : dt, true);
+  if (!aging_.frozen) aging_clock_ += dt;
+  compute_forces_and_kick(true);
   time_ += dt;
   ++step_;
   if (!std::isfinite(obs_.kinetic_energy) || !std::isfinite(obs_.interaction.xy) ||
@@ -503,7 +587,8 @@ std::string Engine::advice() const {
   double gmax = 0.0;
   if (params_.v0 > 0.0) {
     double amax = 0.0;
-    for (double a : age_) amax = std::max(amax, a);
+    for (double f : formed_)
+      if (f != kOpen) amax = std::max(amax, aging_clock_ - f);
     gmax = std::max(aging_.value(amax), aging_.value(0.0));
   }
   const double est = stable_dt_estimate(params_, gmax, 2.0 * rmin);
@@ -519,6 +604,19 @@ std::string Engine::advice() const {
 }
 
 // ---------------------------------------------------------------------------------------------
+double Engine::smallest_distance_ratio() const {
+  double m2 = 1.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+      const std::int32_t j = nbr_[k];
+      double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+      box_.minimum_image(dx, dy);
+      const double s = p_.radius[i] + p_.radius[j];
+      m2 = std::min(m2, (dx * dx + dy * dy) / (s * s));
+    }
+  return std::sqrt(m2);
+}
+
 Analysis Engine::analyze(bool per_particle) const {
   Analysis r;
   const std::size_t n = p_.size();
@@ -531,9 +629,9 @@ Analysis Engine::analyze(bool per_particle) const {
     double gi = 0.0;
     int ci = 0;
     for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
-      if (age_[k] < 0.0) continue;
+      if (formed_[k] == kOpen) continue;
       const std::int32_t j = nbr_[k];
-      const double g = aging_.value(age_[k]);
+      const double g = aging_.value(aging_clock_ - formed_[k]);
       gi += g;
       ++ci;
       if (static_cast<std::size_t>(j) < i) continue;  // each pair once below
@@ -555,7 +653,8 @@ std::vector<Engine::Contact> Engine::contacts() const {
   std::vector<Contact> c;
   for (std::size_t i = 0; i < p_.size(); ++i)
     for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
-      if (age_[k] >= 0.0 && p_.id[i] < p_.id[nbr_[k]]) c.push_back({p_.id[i], p_.id[nbr_[k]], age_[k]});
+      if (formed_[k] != kOpen && p_.id[i] < p_.id[nbr_[k]])
+        c.push_back({p_.id[i], p_.id[nbr_[k]], aging_clock_ - formed_[k]});
   std::sort(c.begin(), c.end(), [](const Contact& a, const Contact& b) {
     return a.i != b.i ? a.i < b.i : a.j < b.j;
   });
@@ -572,9 +671,9 @@ std::vector<std::pair<std::int32_t, std::int32_t>> Engine::list_pairs() const {
 }
 
 void Engine::set_all_ages(double age) {
-  for (auto& a : age_)
-    if (a >= 0.0) a = age;
-  compute_forces_and_kick(0.0, false);
+  for (auto& f : formed_)
+    if (f != kOpen) f = aging_clock_ - age;
+  compute_forces_and_kick(false);
 }
 
 double Engine::bytes_per_particle() const {
@@ -582,7 +681,7 @@ double Engine::bytes_per_particle() const {
   double b = 0;
   b += 9.0 * sizeof(double) * p_.x.capacity();  // x y vx vy fx fy radius refx refy
   b += sizeof(std::int32_t) * p_.id.capacity() + p_.tracer.capacity();
-  b += sizeof(std::int32_t) * (nbr_start_.capacity() + nbr_.capacity()) + sizeof(double) * age_.capacity();
+  b += sizeof(std::int32_t) * (nbr_start_.capacity() + nbr_.capacity()) + sizeof(double) * formed_.capacity();
   return b / n;
 }
 
@@ -630,12 +729,13 @@ void Engine::save_state(std::string& out) const {
   put(out, time_), put(out, step_), put(out, strain_);
   put(out, strain_since_build_), put(out, log_scale_since_build_), put(out, list_cutoff_max_);
   put(out, rebuilds_);
+  put(out, aging_clock_);
   put(out, obs_);
   put_vec(out, p_.x), put_vec(out, p_.y), put_vec(out, p_.vx), put_vec(out, p_.vy);
   put_vec(out, p_.fx), put_vec(out, p_.fy), put_vec(out, p_.radius), put_vec(out, p_.id);
   put_vec(out, p_.tracer);
   put_vec(out, refx_), put_vec(out, refy_);
-  put_vec(out, nbr_start_), put_vec(out, nbr_), put_vec(out, age_);
+  put_vec(out, nbr_start_), put_vec(out, nbr_), put_vec(out, formed_);
 }
 
 Engine Engine::load_state(const std::string& in, const aging::Aging& aging) {
@@ -648,15 +748,16 @@ Engine Engine::load_state(const std::string& in, const aging::Aging& aging) {
   e.strain_since_build_ = r.get<double>(), e.log_scale_since_build_ = r.get<double>();
   e.list_cutoff_max_ = r.get<double>();
   e.rebuilds_ = r.get<std::int64_t>();
+  e.aging_clock_ = r.get<double>();
   e.obs_ = r.get<StepObservables>();
   r.get_vec(e.p_.x);
   const std::uint64_t n = e.p_.x.size();
   r.get_vec(e.p_.y, n), r.get_vec(e.p_.vx, n), r.get_vec(e.p_.vy, n), r.get_vec(e.p_.fx, n);
   r.get_vec(e.p_.fy, n), r.get_vec(e.p_.radius, n), r.get_vec(e.p_.id, n), r.get_vec(e.p_.tracer, n);
   r.get_vec(e.refx_, n), r.get_vec(e.refy_, n);
-  r.get_vec(e.nbr_start_, n + 1), r.get_vec(e.nbr_), r.get_vec(e.age_);
+  r.get_vec(e.nbr_start_, n + 1), r.get_vec(e.nbr_), r.get_vec(e.formed_);
   if (r.pos != in.size()) throw core::Error("md: checkpoint state has trailing bytes");
-  if (e.nbr_.size() != e.age_.size() || e.nbr_start_.empty() ||
+  if (e.nbr_.size() != e.formed_.size() || e.nbr_start_.empty() ||
       static_cast<std::size_t>(e.nbr_start_.back()) != e.nbr_.size())
     throw core::Error("md: checkpoint state is inconsistent (neighbour list)");
   for (auto j : e.nbr_)

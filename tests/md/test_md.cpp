@@ -315,7 +315,7 @@ TEST(ContactClocks, KeptAcrossRebuildsAndRestartedOnOpening) {
     ref = now;
     const auto got = e.contacts();
     ASSERT_EQ(got.size(), ref.size()) << "step " << s;
-    for (const auto& c : got) ASSERT_EQ(c.age, (ref[{c.i, c.j}])) << "step " << s;
+    for (const auto& c : got) ASSERT_NEAR(c.age, (ref[{c.i, c.j}]), 1e-9) << "step " << s;
   }
   EXPECT_GT(e.rebuilds(), 10);
   EXPECT_GT(opened, 0);

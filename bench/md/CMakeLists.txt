@@ -1,0 +1,3 @@
+# bench/md: timing of the MD engine (standalone; the LAMMPS comparison is run_lammps_bench.sh).
+add_executable(md_bench md_bench.cpp)
+target_link_libraries(md_bench PRIVATE md agingshear_warnings)

@@ -1,0 +1,53 @@
+// bench/md/md_bench.cpp -- standalone timing of the MD engine on the peer workload.
+//
+// usage: md_bench PACKING.xyz [steps=20000] [threads=1] [v0=0] [warm=1000] [rate=0.002]
+// Shears the packing (repulsion + dissipation; aging attraction if v0 > 0, G = log(1+s/30)),
+// dt = 0.01, skin 0.5, fixed volume (as the LAMMPS deck), and prints one CSV line:
+//   n,threads,v0,steps,seconds,atom_steps_per_s,rebuilds,bytes_per_particle,cpu_seconds
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "core/threads.hpp"
+#include "md/engine.hpp"
+#include "md/io.hpp"
+#include "md/protocols.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s PACKING.xyz [steps] [threads] [v0] [warm] [rate]\n", argv[0]);
+    return 2;
+  }
+  const long steps = argc > 2 ? std::atol(argv[2]) : 20000;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
+  double v0 = argc > 4 ? std::atof(argv[4]) : 0.0;
+  // v0 < 0: attraction with a constant G = 1 (to time the aging law's evaluation apart)
+  const bool constant_g = v0 < 0.0;
+  v0 = std::abs(v0);
+  const long warm = argc > 5 ? std::atol(argv[5]) : 1000;
+  const double rate = argc > 6 ? std::atof(argv[6]) : 0.002;
+  core::set_threads(threads);
+  const md::Snapshot s = md::read_xyz(argv[1]);
+  md::Params p;
+  p.v0 = v0;
+  p.barostat = md::Barostat::none;
+  md::Engine e = md::start_shear(s.particles, s.box, p, constant_g ? aging::Aging{aging::Constant{1.0}, false} : aging::Aging{aging::Logarithmic{30.0, 0.0}, false}, rate);
+  for (long k = 0; k < warm; ++k) e.step();
+  const auto r0 = e.rebuilds();
+  auto cpu = [] {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
+  const double c0 = cpu();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps; ++k) e.step();
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double csec = cpu() - c0;
+  const double n = double(e.particles().size());
+  std::printf("%.0f,%d,%g,%ld,%.4f,%.4e,%lld,%.1f,%.4f\n", n, threads, v0, steps, sec, n * steps / sec,
+              static_cast<long long>(e.rebuilds() - r0), e.bytes_per_particle(), csec);
+  return 0;
+}
