@@ -1,3 +1,11 @@
-# layer_stack: placeholder until the tier is built (an empty interface library keeps the CLI linking).
-add_library(layer_stack INTERFACE)
-target_link_libraries(layer_stack INTERFACE aging core)
+# layer_stack: tier 2, N coupled aging PT interfaces in series (shear bands, lever rule).
+add_library(layer_stack
+  tridiagonal.cpp
+  stack.cpp
+  solvers.cpp
+  band.cpp
+  drivers.cpp)
+target_include_directories(layer_stack PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(layer_stack
+  PUBLIC pt_model aging core Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared agingshear_warnings)

@@ -1,0 +1,345 @@
+// layer_stack/drivers.cpp -- run, flow curve with the lever rule, stop protocol.
+#include "layer_stack/drivers.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <set>
+
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/signals.hpp"
+#include "core/threads.hpp"
+#include "pt_model/drivers.hpp"
+
+namespace layer_stack {
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+void require(bool ok, const std::string& key, double v, const std::string& what) {
+  if (!ok) throw core::Error(key + " = " + num(v) + " is out of range: " + what);
+}
+
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// Largest monotone descent of a sampled signal.
+double largest_drop(const std::vector<double>& s) {
+  double best = 0.0, top = s.empty() ? 0.0 : s[0];
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (s[i] > s[i - 1]) top = s[i];
+    best = std::max(best, top - s[i]);
+  }
+  return best;
+}
+
+std::vector<double> slip_rates(const std::vector<double>& x1, const std::vector<double>& x0, double dt) {
+  std::vector<double> r(x1.size());
+  for (std::size_t i = 0; i < x1.size(); ++i) r[i] = (x1[i] - x0[i]) / dt;
+  return r;
+}
+
+}  // namespace
+
+void RunParams::validate(const std::string& p) const {
+  require(rate > 0 && std::isfinite(rate), p + "rate", rate, "must be > 0");
+  require(strain > 0 && std::isfinite(strain), p + "strain", strain, "must be > 0");
+  require(transient_strain >= 0 && std::isfinite(transient_strain), p + "transient_strain", transient_strain,
+          "must be >= 0");
+  require(samples >= 2 && samples <= 10000000, p + "samples", samples, "must be in [2, 1e7]");
+  require(frames >= 1 && frames <= 100000, p + "frames", frames, "must be in [1, 1e5]");
+  require(band_window >= 1 && band_window <= frames, p + "band_window", band_window, "must be in [1, frames]");
+  require(band_threshold > 0 && band_threshold < 1, p + "band_threshold", band_threshold, "must be in (0, 1)");
+  require(blocks >= 2 && blocks <= samples, p + "blocks", blocks, "must be in [2, samples]");
+}
+
+void FlowCurveParams::validate(const std::string& p) const {
+  if (rates.empty()) throw core::Error(p + "rates is empty: give at least one rate");
+  for (double r : rates) require(r > 0 && std::isfinite(r), p + "rates", r, "every rate must be > 0");
+  require(single_rates >= 2 && single_rates <= 1000, p + "single_rates", single_rates, "must be in [2, 1000]");
+  require(single_strain > 0 && std::isfinite(single_strain), p + "single_strain", single_strain, "must be > 0");
+}
+
+void StopParams::validate(const std::string& p) const {
+  require(rate > 0 && std::isfinite(rate), p + "stop_rate", rate, "must be > 0");
+  require(drive_strain > 0 && std::isfinite(drive_strain), p + "stop_strain", drive_strain, "must be > 0");
+  require(wait > 0 && std::isfinite(wait), p + "stop_wait", wait, "must be > 0");
+  require(settle_time >= 0 && settle_time < wait, p + "settle_time", settle_time, "must be in [0, stop_wait)");
+  require(event_gap > 0 && std::isfinite(event_gap), p + "event_gap", event_gap, "must be > 0");
+}
+
+void sample_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem) {
+  mean = std = sem = 0.0;
+  const std::size_t n = v.size();
+  if (n == 0) return;
+  double s = 0.0, s2 = 0.0;
+  for (double x : v) s += x;
+  mean = s / double(n);
+  for (double x : v) s2 += (x - mean) * (x - mean);
+  std = std::sqrt(s2 / double(n));
+  const std::size_t b = std::min<std::size_t>(std::size_t(std::max(blocks, 2)), n);
+  const std::size_t per = n / b;
+  if (per == 0 || b < 2) return;
+  std::vector<double> bm(b, 0.0);
+  for (std::size_t k = 0; k < b; ++k) {
+    for (std::size_t i = k * per; i < (k + 1) * per; ++i) bm[k] += v[i];
+    bm[k] /= double(per);
+  }
+  double m = 0.0, q = 0.0;
+  for (double x : bm) m += x;
+  m /= double(b);
+  for (double x : bm) q += (x - m) * (x - m);
+  sem = std::sqrt(q / double(b - 1) / double(b));
+}
+
+RunResult run_stack(const StackParams& sp, const SolverParams& solver, const RunParams& p,
+                    const core::RandomStream& root) {
+  const double c0 = cpu_now();
+  LayerStack model(sp, p.rate, root);
+  auto integ = make_integrator(model, solver);
+  RunResult res;
+  res.rate = p.rate;
+  const double t0 = p.transient_strain / p.rate, t1 = (p.transient_strain + p.strain) / p.rate;
+  integ->advance_to(t0);
+  const std::int64_t cross0 = model.crossings();
+  // merged output times: samples and frame ends
+  const int ns = p.samples, nf = p.frames;
+  std::vector<double> x_frame = integ->x(), x_start = integ->x();
+  const double dfr = (t1 - t0) / nf;
+  std::vector<std::vector<double>> window;  // last band_window frame profiles
+  int next_frame = 1;
+  for (int k = 0; k < ns; ++k) {
+    const double ts = t0 + (t1 - t0) * double(k + 1) / double(ns);
+    while (next_frame <= nf && t0 + dfr * next_frame <= ts * (1 + 1e-15)) {
+      const double tf = next_frame == nf ? t1 : t0 + dfr * next_frame;
+      integ->advance_to(tf);
+      auto r = slip_rates(integ->x(), x_frame, dfr);
+      x_frame = integ->x();
+      window.push_back(r);
+      if (int(window.size()) > p.band_window) window.erase(window.begin());
+      std::vector<double> avg(r.size(), 0.0);
+      for (const auto& w : window)
+        for (std::size_t i = 0; i < avg.size(); ++i) avg[i] += w[i] / double(window.size());
+      res.frame_bands.push_back(detect_band(avg, p.band_threshold, p.band_threshold * p.rate));
+      res.frame_t.push_back(tf);
+      if (p.keep_profile) res.profile.push_back(std::move(r));
+      ++next_frame;
+    }
+    integ->advance_to(ts);
+    res.t.push_back(ts);
+    res.sigma.push_back(model.sigma(ts, integ->x().data()));
+    if (core::stop_requested()) throw core::Error("stack run: interrupted");
+  }
+  res.mean_profile = slip_rates(integ->x(), x_start, t1 - t0);
+  res.band = detect_band(res.mean_profile, p.band_threshold, p.band_threshold * p.rate);
+  sample_statistics(res.sigma, p.blocks, res.sigma_mean, res.sigma_std, res.sigma_sem);
+  res.drop_max = largest_drop(res.sigma);
+  res.crossings = model.crossings() - cross0;
+  res.crossings_total = model.crossings();
+  res.stats = integ->stats();
+  res.cpu_seconds = cpu_now() - c0;
+  return res;
+}
+
+std::vector<SinglePoint> single_interface_curve(const StackParams& sp, const std::vector<double>& rates,
+                                                double strain, const core::RandomStream& root) {
+  pt::SolverParams s;  // tier 1's default: the exact event-driven solver
+  if (sp.interface.landscape.kind != pt::LandscapeKind::parabolic) s.kind = pt::SolverKind::cvode;
+  pt::FlowCurveParams f;
+  f.rates = rates;
+  f.wells = std::max<std::int64_t>(64, std::int64_t(strain));
+  f.transient_wells = std::max<std::int64_t>(8, f.wells / 5);
+  f.seeds = 1;
+  f.blocks = 16;
+  f.reference = false;
+  const auto curve = pt::flow_curve(sp.interface, s, f, root);
+  std::vector<SinglePoint> out;
+  for (const auto& q : curve.points) out.push_back({q.rate, q.sigma_mean, q.sigma_std, q.sigma_sem});
+  return out;
+}
+
+LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers) {
+  LeverRule lr;
+  if (single.size() < 2) return lr;
+  std::size_t imin = 0;
+  for (std::size_t i = 1; i < single.size(); ++i)
+    if (single[i].sigma_mean < single[imin].sigma_mean) imin = i;
+  lr.gdot_min = single[imin].rate;
+  lr.sigma_min = single[imin].sigma_mean;
+  double s0 = 0.0;
+  for (const auto& r : stack)
+    if (r.band.clusters == 1 && r.band.width < layers && r.band.width >= 1) {
+      s0 += r.sigma_mean;
+      ++lr.band_points;
+    }
+  if (lr.band_points == 0) return lr;
+  lr.sigma_0 = s0 / lr.band_points;
+  // the rising branch above the minimum: first crossing of sigma_0, log-linear in the rate
+  lr.gdot_0 = lr.gdot_min;
+  for (std::size_t i = imin; i + 1 < single.size(); ++i) {
+    const double a = single[i].sigma_mean, b = single[i + 1].sigma_mean;
+    if (a <= lr.sigma_0 && b >= lr.sigma_0 && b > a) {
+      const double f = (lr.sigma_0 - a) / (b - a);
+      lr.gdot_0 = std::exp(std::log(single[i].rate) + f * (std::log(single[i + 1].rate) - std::log(single[i].rate)));
+      lr.ok = true;
+      break;
+    }
+  }
+  return lr;
+}
+
+FlowCurveResult flow_curve(const StackParams& sp, const SolverParams& solver, const RunParams& run,
+                           const FlowCurveParams& sweep, const core::RandomStream& root,
+                           const std::function<void()>& tick) {
+  FlowCurveResult res;
+  const auto w0 = std::chrono::steady_clock::now();
+  res.points.resize(sweep.rates.size());
+  core::parallel_for(sweep.rates.size(), [&](std::size_t i) {
+    RunParams p = run;
+    p.rate = sweep.rates[i];
+    p.keep_profile = false;
+    res.points[i] = run_stack(sp, solver, p, root);  // same landscapes at every rate
+    if (tick) tick();
+  });
+  const auto w1 = std::chrono::steady_clock::now();
+  res.wall_seconds = std::chrono::duration<double>(w1 - w0).count();
+  const double lo = *std::min_element(sweep.rates.begin(), sweep.rates.end());
+  const double hi = *std::max_element(sweep.rates.begin(), sweep.rates.end());
+  res.single = single_interface_curve(sp, pt::log_range(lo / 3, hi * 30, sweep.single_rates), sweep.single_strain,
+                                      root);
+  res.single_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w1).count();
+  res.lever = lever_rule(res.single, res.points, sp.layers);
+  return res;
+}
+
+StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, const StopParams& p,
+                         double band_threshold, bool freeze, const core::RandomStream& root) {
+  StopResult res;
+  res.frozen = freeze;
+  LayerStack model(sp, p.rate, root);
+  auto integ = make_integrator(model, solver);
+  const double ts = p.drive_strain / p.rate;
+  res.t_stop = ts;
+  integ->advance_to(0.8 * ts);
+  const auto x08 = integ->x();
+  integ->advance_to(ts);
+  res.band_at_stop = detect_band(slip_rates(integ->x(), x08, 0.2 * ts), band_threshold, band_threshold * p.rate);
+  model.set_rate(ts, 0.0);
+  if (freeze) model.freeze_aging(ts);
+  integ->restart();
+  struct Hit {
+    double t;
+    int layer;
+    double sigma;
+  };
+  std::vector<Hit> hits;
+  integ->on_cross = [&](const Crossing& c) {
+    hits.push_back({c.t - ts, c.layer, model.sigma(c.t, integ->x().data())});
+  };
+  std::vector<double> xf = integ->x();
+  const double dfr = p.wait / p.frames;
+  int next_frame = 1;
+  for (int k = 0; k < p.samples; ++k) {
+    const double tk = ts + p.wait * double(k + 1) / double(p.samples);
+    while (next_frame <= p.frames && ts + dfr * next_frame <= tk * (1 + 1e-15)) {
+      const double tf = ts + dfr * next_frame;
+      integ->advance_to(tf);
+      res.profile.push_back(slip_rates(integ->x(), xf, dfr));
+      res.frame_t.push_back(tf - ts);
+      xf = integ->x();
+      ++next_frame;
+    }
+    integ->advance_to(tk);
+    res.t.push_back(tk - ts);
+    res.sigma.push_back(model.sigma(tk, integ->x().data()));
+    if (core::stop_requested()) throw core::Error("stack stop: interrupted");
+  }
+  // group the crossings after the settle time into events
+  std::vector<Hit> late;
+  for (const auto& h : hits) (h.t <= p.settle_time ? void(++res.settle_crossings) : late.push_back(h));
+  std::set<int> layers;
+  for (std::size_t i = 0; i < late.size(); ++i) {
+    if (i == 0 || late[i].t - late[i - 1].t > p.event_gap) {
+      if (i > 0) res.events.back().layers = int(layers.size());
+      layers.clear();
+      SlipEvent e;
+      e.t_start = late[i].t;
+      e.first_layer = late[i].layer;
+      e.sigma_start = late[i].sigma;
+      res.events.push_back(e);
+    }
+    auto& e = res.events.back();
+    e.t_end = late[i].t;
+    e.sigma_end = late[i].sigma;
+    ++e.crossings;
+    layers.insert(late[i].layer);
+  }
+  if (!res.events.empty()) res.events.back().layers = int(layers.size());
+  return res;
+}
+
+SolverParams solver_from_config(const core::Config& cfg) {
+  SolverParams s;
+  s.kind = parse_solver(cfg.get_string("stack.solver"));
+  s.rtol = cfg.get_double("stack.rtol");
+  s.atol = cfg.get_double("stack.atol");
+  s.dt = cfg.get_double("stack.dt");
+  s.validate();
+  return s;
+}
+
+RunParams run_from_config(const core::Config& cfg) {
+  RunParams r;
+  r.rate = cfg.get_double("stack.rate");
+  r.strain = cfg.get_double("stack.strain");
+  r.transient_strain = cfg.get_double("stack.transient_strain");
+  r.samples = int(std::clamp<std::int64_t>(cfg.get_int("stack.samples"), -1, 100000000));
+  r.frames = int(std::clamp<std::int64_t>(cfg.get_int("stack.frames"), -1, 100000000));
+  r.band_window = int(std::clamp<std::int64_t>(cfg.get_int("stack.band_window"), -1, 100000000));
+  r.band_threshold = cfg.get_double("stack.band_threshold");
+  r.blocks = int(std::clamp<std::int64_t>(cfg.get_int("stack.blocks"), -1, 100000000));
+  r.validate();
+  return r;
+}
+
+FlowCurveParams flowcurve_from_config(const core::Config& cfg) {
+  FlowCurveParams f;
+  f.rates = cfg.get_doubles("stack.rates");
+  if (f.rates.empty()) {
+    const double lo = cfg.get_double("stack.rate_min"), hi = cfg.get_double("stack.rate_max");
+    const auto n = cfg.get_int("stack.rate_points");
+    require(lo > 0 && std::isfinite(lo), "stack.rate_min", lo, "must be > 0");
+    require(hi >= lo && std::isfinite(hi), "stack.rate_max", hi, "must be >= stack.rate_min");
+    require(n >= 1 && n <= 10000, "stack.rate_points", double(n), "must be in [1, 1e4]");
+    f.rates = pt::log_range(lo, hi, n);
+  }
+  f.single_rates = int(std::clamp<std::int64_t>(cfg.get_int("stack.single_rates"), -1, 100000));
+  f.single_strain = cfg.get_double("stack.single_strain");
+  f.validate();
+  return f;
+}
+
+StopParams stop_from_config(const core::Config& cfg) {
+  StopParams s;
+  s.rate = cfg.get_double("stack.stop_rate");
+  s.drive_strain = cfg.get_double("stack.stop_strain");
+  s.wait = cfg.get_double("stack.stop_wait");
+  s.settle_time = cfg.get_double("stack.settle_time");
+  s.event_gap = cfg.get_double("stack.event_gap");
+  s.samples = int(std::clamp<std::int64_t>(cfg.get_int("stack.samples"), 2, 100000000));
+  s.frames = int(std::clamp<std::int64_t>(cfg.get_int("stack.frames"), 1, 100000));
+  s.validate();
+  return s;
+}
+
+}  // namespace layer_stack

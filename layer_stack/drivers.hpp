@@ -1,0 +1,145 @@
+// layer_stack/drivers.hpp -- the stack's protocols: a run at one rate, a flow-curve sweep with
+// the lever-rule prediction, and the stop-driving (aftershock) protocol.
+//
+// Observables after a transient, at imposed rate gdot (per layer):
+//   sigma_mean, sigma_std = sqrt(<sigma^2> - <sigma>^2), sigma_sem (block means)   from samples
+//   slip-rate profile r_i = (x_i(t2) - x_i(t1)) / (t2 - t1)  per frame and over the whole run
+//   band (band.hpp) per window of frames and for the whole run.
+// Lever rule: a band of width delta slides at gdot_0 and the rest is stuck, so
+//   delta / N = gdot / gdot_0;
+// gdot_0 is read off the single-interface (tier-1) flow curve: the rate on its rising branch
+// (above its minimum) where its stress equals the stack's plateau stress sigma_0 (the mean stack
+// stress over the rates that show one contiguous band narrower than the stack).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "layer_stack/band.hpp"
+#include "layer_stack/solvers.hpp"
+#include "layer_stack/stack.hpp"
+
+namespace core {
+class Config;
+}
+
+namespace layer_stack {
+
+struct RunParams {
+  double rate = 0.01;
+  double strain = 40.0;            //!< gdot t averaged after the transient
+  double transient_strain = 10.0;
+  int samples = 4000;
+  int frames = 200;
+  int band_window = 10;
+  double band_threshold = 0.5;
+  int blocks = 16;
+  bool keep_profile = true;        //!< store the per-frame profiles (run) or not (sweeps)
+  void validate(const std::string& prefix = "stack.") const;
+};
+
+struct RunResult {
+  double rate = 0.0;
+  std::vector<double> t, sigma;                //!< stress samples
+  std::vector<double> frame_t;                 //!< frame ends
+  std::vector<std::vector<double>> profile;    //!< per frame: slip rate of each layer
+  std::vector<Band> frame_bands;               //!< per frame: band of the last band_window frames
+  std::vector<double> mean_profile;            //!< slip rate of each layer over the whole window
+  Band band;                                   //!< band of mean_profile
+  double sigma_mean = 0.0, sigma_std = 0.0, sigma_sem = 0.0;
+  double drop_max = 0.0;                       //!< largest stress drop (monotone descent of the samples)
+  std::int64_t crossings = 0;                  //!< crossings after the transient
+  std::int64_t crossings_total = 0;
+  SolverStats stats;
+  double cpu_seconds = 0.0;
+};
+
+//! Drives the stack at p.rate and measures (see the header).
+RunResult run_stack(const StackParams& stack, const SolverParams& solver, const RunParams& p,
+                    const core::RandomStream& root);
+
+//! Mean, std and block-mean sem of samples.
+void sample_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem);
+
+struct FlowCurveParams {
+  std::vector<double> rates;
+  int single_rates = 24;
+  double single_strain = 100.0;
+  void validate(const std::string& prefix = "stack.") const;
+};
+
+struct SinglePoint {
+  double rate = 0.0, sigma_mean = 0.0, sigma_std = 0.0, sigma_sem = 0.0;
+};
+
+struct LeverRule {
+  bool ok = false;
+  double sigma_0 = 0.0;      //!< plateau stress of the band regime
+  double gdot_0 = 0.0;       //!< rate of the single-interface rising branch at sigma_0
+  double gdot_min = 0.0;     //!< rate of the single-interface flow-curve minimum
+  double sigma_min = 0.0;
+  int band_points = 0;       //!< stack rates used for sigma_0
+};
+
+struct FlowCurveResult {
+  std::vector<RunResult> points;     //!< per stack rate (no per-frame profiles)
+  std::vector<SinglePoint> single;   //!< single-interface flow curve (tier 1, N = 1)
+  LeverRule lever;
+  double wall_seconds = 0.0;         //!< of the stack sweep alone
+  double single_wall_seconds = 0.0;
+};
+
+//! The single-interface flow curve through tier 1's driver (pt::flow_curve, exact solver) on
+//! landscape root.split(0), the stack's layer-0 landscape, with the stack's interface parameters.
+std::vector<SinglePoint> single_interface_curve(const StackParams& stack, const std::vector<double>& rates,
+                                                double strain, const core::RandomStream& root);
+//! gdot_0 from the single curve and the stack points (see the header).
+LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers);
+
+FlowCurveResult flow_curve(const StackParams& stack, const SolverParams& solver, const RunParams& run,
+                           const FlowCurveParams& sweep, const core::RandomStream& root,
+                           const std::function<void()>& tick = {});
+
+struct StopParams {
+  double rate = 0.01;
+  double drive_strain = 30.0;
+  double wait = 2000.0;
+  double settle_time = 20.0;
+  double event_gap = 5.0;
+  int samples = 2000;
+  int frames = 200;
+  void validate(const std::string& prefix = "stack.") const;
+};
+
+//! One slip event after the stop: crossings closer than event_gap in time.
+struct SlipEvent {
+  double t_start = 0.0, t_end = 0.0;   //!< times since the stop
+  int crossings = 0, layers = 0, first_layer = 0;
+  double sigma_start = 0.0, sigma_end = 0.0;
+};
+
+struct StopResult {
+  bool frozen = false;
+  double t_stop = 0.0;
+  std::vector<double> t, sigma;               //!< samples over the wait (t since the stop)
+  std::vector<double> frame_t;
+  std::vector<std::vector<double>> profile;   //!< slip rates per frame over the wait
+  std::int64_t settle_crossings = 0;          //!< crossings within settle_time of the stop
+  std::vector<SlipEvent> events;              //!< aftershocks: after settle_time
+  Band band_at_stop;                          //!< band of the last fifth of the drive
+};
+
+//! Drives at p.rate to strain p.drive_strain, stops the drive (gdot = 0, U held) and waits
+//! p.wait with aging on (freeze = false) or with every clock stopped at the stop (freeze = true).
+StopResult stop_protocol(const StackParams& stack, const SolverParams& solver, const StopParams& p,
+                         double band_threshold, bool freeze, const core::RandomStream& root);
+
+SolverParams solver_from_config(const core::Config& cfg);
+RunParams run_from_config(const core::Config& cfg);
+FlowCurveParams flowcurve_from_config(const core::Config& cfg);
+StopParams stop_from_config(const core::Config& cfg);
+
+}  // namespace layer_stack

@@ -1,0 +1,188 @@
+// layer_stack/stack.cpp -- the coupled interfaces: stress, forces, mobility, crossings.
+#include "layer_stack/stack.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/config.hpp"
+#include "core/error.hpp"
+
+namespace layer_stack {
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string to_string(CouplingKind k) { return k == CouplingKind::viscous ? "viscous" : "rejuvenation"; }
+
+CouplingKind parse_coupling(const std::string& name, const std::string& key) {
+  if (name == "viscous") return CouplingKind::viscous;
+  if (name == "rejuvenation") return CouplingKind::rejuvenation;
+  throw core::Error(key + " = \"" + name + "\" is unknown: must be viscous or rejuvenation");
+}
+
+void StackParams::validate(const std::string& p) const {
+  if (layers < 1 || layers > 1000000)
+    throw core::Error(p + "layers = " + std::to_string(layers) + " is out of range: must be in [1, 1e6]");
+  interface.validate(p);
+  if (!std::isfinite(coupling) || coupling < 0)
+    throw core::Error(p + "coupling = " + num(coupling) + " is out of range: must be >= 0");
+  if (coupling_kind == CouplingKind::rejuvenation && coupling > 1)
+    throw core::Error(p + "coupling = " + num(coupling) +
+                      " is out of range: the rejuvenation strength must be in [0, 1]");
+}
+
+LayerStack::LayerStack(const StackParams& params, double rate, const core::RandomStream& root)
+    : params_(params), n_(params.layers), k0_(params.interface.k0), rate_(rate),
+      eta_(params.coupling_kind == CouplingKind::viscous ? params.coupling : 0.0) {
+  if (!(rate >= 0) || !std::isfinite(rate))
+    throw core::Error("stack rate gdot = " + num(rate) + " is out of range: must be >= 0");
+  layers_.reserve(std::size_t(n_));
+  for (int i = 0; i < n_; ++i)
+    layers_.emplace_back(params.interface.landscape, params.interface.aging, root.split(std::uint64_t(i)));
+  mdiag_.assign(std::size_t(n_), 1.0 + 2.0 * eta_);
+  mobility_.factor(n_, mdiag_.data(), eta_, 0.0);
+  tmp_.assign(std::size_t(n_), 0.0);
+}
+
+void LayerStack::set_rate(double t, double rate) {
+  if (!(rate >= 0) || !std::isfinite(rate))
+    throw core::Error("stack rate gdot = " + num(rate) + " is out of range: must be >= 0");
+  u0_ = drive(t);
+  t_drive_ = t;
+  rate_ = rate;
+}
+
+double LayerStack::sigma(double t, const double* x) const {
+  double sum = 0.0;
+  for (int i = 0; i < n_; ++i) sum += x[i];
+  return (k0_ / double(n_)) * (drive(t) - sum);
+}
+
+void LayerStack::forces(double t, const double* x, double* f) const {
+  const double s = sigma(t, x);
+  const double tc = clock(t);
+  for (int i = 0; i < n_; ++i) f[i] = layers_[std::size_t(i)].force(tc, x[i]) + s;
+}
+
+void LayerStack::velocity(double t, const double* x, double* v) const {
+  forces(t, x, v);
+  if (eta_ != 0.0 && n_ > 1) mobility_.solve(v, v);
+}
+
+void LayerStack::force_slopes(double t, const double* x, double* s) const {
+  const double tc = clock(t);
+  for (int i = 0; i < n_; ++i) s[i] = -layers_[std::size_t(i)].curvature(tc, x[i]);
+}
+
+void LayerStack::factor_newton(double gamma, const double* s, PeriodicTridiagonal& solver) const {
+  for (int i = 0; i < n_; ++i) tmp_[std::size_t(i)] = 1.0 + 2.0 * eta_ - gamma * s[i];
+  solver.factor(n_, tmp_.data(), eta_, gamma * k0_ / double(n_));
+}
+
+void LayerStack::apply_mobility_matrix(const double* r, double* y) const {
+  if (eta_ == 0.0 || n_ == 1) {
+    for (int i = 0; i < n_; ++i) y[i] = r[i];
+    return;
+  }
+  PeriodicTridiagonal::multiply(n_, mdiag_.data(), eta_, 0.0, r, y);
+}
+
+void LayerStack::dense_jacobian(double t, const double* x, double* jac) const {
+  // J = M^{-1} (diag(s) - (k0/N) 1 1^T), column j = M^{-1} (s_j e_j - k0/N 1).
+  std::vector<double> s(static_cast<std::size_t>(n_)), col(static_cast<std::size_t>(n_));
+  force_slopes(t, x, s.data());
+  const double c = k0_ / double(n_);
+  for (int j = 0; j < n_; ++j) {
+    for (int i = 0; i < n_; ++i) col[std::size_t(i)] = (i == j ? s[std::size_t(j)] : 0.0) - c;
+    if (eta_ != 0.0 && n_ > 1) mobility_.solve(col.data(), col.data());
+    for (int i = 0; i < n_; ++i) jac[std::size_t(i) + std::size_t(n_) * std::size_t(j)] = col[std::size_t(i)];
+  }
+}
+
+void LayerStack::edge_roots(const double* x, double* r) const {
+  for (int i = 0; i < n_; ++i) layers_[std::size_t(i)].edge_roots(x[i], r + 2 * i);
+}
+
+void LayerStack::cross(int i, int direction, double t) {
+  const double tc = clock(t);
+  layers_[std::size_t(i)].enter(direction, tc);
+  ++crossings_;
+  if (params_.coupling_kind == CouplingKind::rejuvenation && params_.coupling > 0 && n_ > 1) {
+    const double keep = 1.0 - params_.coupling;
+    for (int j : {(i + n_ - 1) % n_, (i + 1) % n_}) {
+      if (j == i) continue;
+      auto& l = layers_[std::size_t(j)];
+      const double age = tc - l.t_entry();
+      if (age > 0) l.place(l.index(), tc - keep * age);
+      if (n_ == 2) break;  // both neighbours are the same layer
+    }
+  }
+}
+
+std::string default_toml() {
+  return R"([stack]
+# Tier 2: N aging PT interfaces in series (periodic), one shared stress:
+#   sigma = (k0/N) (N gdot t - sum_i x_i),   (M v)_i = -dV_i/dx_i + sigma,   M = I + eta L
+layers = 64              # number of interfaces N, >= 1
+coupling_kind = "viscous"  # viscous: eta couples adjacent slip rates | rejuvenation: a crossing rewinds the neighbours' clocks
+coupling = 2.0           # viscous: eta >= 0; rejuvenation: c in [0, 1] (age -> (1 - c) age); 0 = mean field
+# Per-interface PT parameters (tier 1's, same meaning as pt.*).
+k0 = 0.3                 # spring constant per interface, > 0
+delta_min = 0.5          # smallest well width, > 0
+delta_max = 1.5          # largest well width, >= delta_min
+landscape = "parabolic"  # parabolic | cosine
+# Solver: cvode (BDF + roots, O(N) structured Newton solves) | cvode_dense (pt::CvodeIntegrator, dense)
+#         | euler (fixed-step implicit Euler, crossings by interpolation)
+solver = "cvode"
+rtol = 1e-7              # relative tolerance of cvode, in (0, 1)
+atol = 1e-9              # absolute tolerance of cvode, > 0
+dt = 0.02                # step of euler, > 0
+# stack run: one rate.
+rate = 0.01              # imposed shear rate gdot per layer (total rate N gdot), > 0
+strain = 40.0            # imposed strain gdot t after the transient, > 0
+transient_strain = 10.0  # skipped first, >= 0
+samples = 4000           # stress samples (uniform in t) after the transient, >= 2
+frames = 200             # slip-rate profile frames (heat-map columns), >= 1
+band_window = 10         # frames averaged for the band over time, >= 1
+band_threshold = 0.5     # a layer slides if its window-averaged slip rate > threshold * max rate, in (0, 1)
+# stack flowcurve: rates from a list, or (list empty) a log range rate_min..rate_max with rate_points.
+rates = []
+rate_min = 1e-3
+rate_max = 1.0
+rate_points = 8
+blocks = 16              # blocks for the standard error of the mean, >= 2
+single_rates = 24        # rates of the single-interface (N = 1) flow curve for the lever rule, >= 2
+single_strain = 100.0    # strain per single-interface rate, > 0
+# stack stop: drive into a band, stop the drive, keep aging (and the frozen-aging control).
+stop_rate = 0.01         # drive rate before the stop, > 0
+stop_strain = 30.0       # strain driven before the stop, > 0
+stop_wait = 2000.0       # time waited after the stop, > 0
+settle_time = 20.0       # slips within this time after the stop belong to the main shock, >= 0
+event_gap = 5.0          # crossings closer than this in time form one event, > 0
+)" + aging::default_toml("exp_saturation");
+}
+
+StackParams stack_from_config(const core::Config& cfg) {
+  StackParams p;
+  const auto layers = cfg.get_int("stack.layers");
+  if (layers < 1 || layers > 1000000)
+    throw core::Error("stack.layers = " + std::to_string(layers) + " is out of range: must be in [1, 1e6]");
+  p.layers = int(layers);
+  p.coupling_kind = parse_coupling(cfg.get_string("stack.coupling_kind"));
+  p.coupling = cfg.get_double("stack.coupling");
+  p.interface.k0 = cfg.get_double("stack.k0");
+  p.interface.landscape.delta_min = cfg.get_double("stack.delta_min");
+  p.interface.landscape.delta_max = cfg.get_double("stack.delta_max");
+  p.interface.landscape.kind = pt::parse_landscape(cfg.get_string("stack.landscape"), "stack.landscape");
+  p.interface.aging = aging::from_config(cfg, 1.0);
+  p.validate();
+  return p;
+}
+
+}  // namespace layer_stack
