@@ -65,7 +65,8 @@ void run_flowcurve(const RunOptions& opt) {
   }
   progress.finish();
   const auto& linear = reference ? ref : fc;
-  const auto fit = pt::fit_linear(linear, sweep.fit_rate_max);
+  // the linear law is the non-aging one: fit only a curve without aging
+  const auto fit = (reference || !aged) ? pt::fit_linear(linear, sweep.fit_rate_max) : pt::LinearFit{};
   const auto mn = pt::find_minimum(fc);
   info.result("aging_kind", fc.aging_kind);
   info.result("solver", pt::to_string(solver.kind));

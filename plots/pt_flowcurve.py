@@ -26,11 +26,8 @@ for ax, logy in zip(axes, (False, True)):
                     ms=4, capsize=2, lw=1, elinewidth=0.8, label=label + r" ($\pm\delta\sigma$)")
     if fit is not None:
         sc, C = fit
-        rates = (ref or main)["rate"]
-        rmax = max(rates) if logy else max(r for r in rates if r <= max(rates))
-        xs = [sc + r / C for r in sorted(rates) if r > 0]
-        ys = [r for r in sorted(rates) if r > 0]
-        ax.plot(xs, ys, ":", color="k", lw=1,
+        ys = [r for r in sorted((ref or main)["rate"]) if 0 < r <= 1.0]
+        ax.plot([sc + r / C for r in ys], ys, ":", color="k", lw=1,
                 label=r"fit $\dot\gamma = C(\sigma-\sigma_c)$, $\sigma_c$=%.3g, C=%.3g" % (sc, C))
     ax.set_xlabel(r"stress $\sigma$")
     ax.set_ylabel(r"strain rate $\dot\gamma$")
@@ -38,8 +35,9 @@ for ax, logy in zip(axes, (False, True)):
         ax.set_yscale("log")
         ax.set_title("log rate axis")
     else:
-        ax.set_title("linear rate axis")
-        ax.set_ylim(bottom=0)
+        top = max(r for r in main["rate"] if r <= 3.5) if min(main["rate"]) <= 3.5 else max(main["rate"])
+        ax.set_ylim(0, 1.08 * top)
+        ax.set_title("linear rate axis (rates <= %.3g)" % top)
     ax.grid(alpha=0.3)
 axes[0].legend(fontsize=8, loc="upper left")
 fig.suptitle("Prandtl-Tomlinson flow curve")

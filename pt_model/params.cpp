@@ -125,9 +125,9 @@ atol = 1e-12             # absolute tolerance of cvode and gsl, > 0
 dt = 0.01                # step of rk4 and euler, > 0
 gsl_stepper = "rk8pd"    # rk8pd | rkf45 | rkck | rk2 | rk4
 # Traces sigma(t) (pt trace): one per rate, with and without aging.
-trace_rates = [1e-3, 0.1]
-trace_strain = 20.0           # drive displacement gdot t shown per trace, > 0
-trace_transient_strain = 5.0  # skipped before the trace, >= 0
+trace_rates = [0.01, 1.0]
+trace_strain = 100.0          # drive displacement gdot t shown per trace, > 0
+trace_transient_strain = 20.0 # skipped before the trace, >= 0
 trace_samples = 4000          # samples per trace, uniform in t
 )" + aging::default_toml("exp_saturation");
 }

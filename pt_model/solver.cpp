@@ -381,8 +381,18 @@ class FixedStepSolver : public StateSolver {
       ++stats_.steps;
       const Well w = m.interface().well();
       watch(m, t, h, y_[0], yn_[0], w);
+      watch_drift(m, t, h, y_[0], k1_[0]);
       const int dir = yn_[0] >= w.right ? +1 : (yn_[0] <= w.left ? -1 : 0);
       if (dir != 0) {
+        // an exit taken with a locally unstable step is the unstable mode expelling the mass
+        const double lam = -m.jacobian(t, y_[0]);
+        if (amplification(h * lam) > 1.0 + 1e-12)
+          throw core::Error(std::string("pt ") + (rk4_ ? "rk4" : "euler") + ": the integration ran away at t = " +
+                            num(t) + " (step " + std::to_string(stats_.steps) + ", dt = " + num(h) +
+                            "): the mass left well " + std::to_string(m.interface().index()) +
+                            " in an unstable step (|R(-dt lambda)| = " + num(amplification(h * lam)) +
+                            " > 1); the stable step here is dt < " + num(stable_step(kind(), lam)) +
+                            " (lambda = 2G + k0 = " + num(lam) + ", G = " + num(m.interface().g(t)) + ")");
         const double edge = dir > 0 ? w.right : w.left;
         const double th = locate(m, t, h, edge);
         const double hc = th * h;
@@ -393,6 +403,8 @@ class FixedStepSolver : public StateSolver {
         leave(m, t, dir, obs);
         osc_ = 0;
         last_dx_ = 0.0;
+        grow_ = 0;
+        d_start_ = d_last_ = 0.0;
         ++done;
       } else {
         std::swap(y_, yn_);
@@ -464,6 +476,35 @@ class FixedStepSolver : public StateSolver {
                       " (lambda = 2G + k0 = " + num(lam) + ", G = " + num(m.interface().g(t)) + ")");
   }
 
+  // Runaway without oscillation (rk4 beyond its bound has R(-h lambda) > 1): the distance to
+  // force balance, d = (dx/dt) / lambda, grows in one direction by a factor 1e3 over >= 20 steps.
+  void watch_drift(const PtModel& m, double t, double h, double x0, double v0) {
+    const double lam = -m.jacobian(t, x0);
+    if (!(lam > 0)) {
+      grow_ = 0;
+      d_last_ = 0.0;
+      return;
+    }
+    const double d = v0 / lam;
+    if (d_last_ != 0.0 && d * d_last_ > 0 && std::abs(d) > std::abs(d_last_)) {
+      if (grow_++ == 0) d_start_ = d_last_;
+    } else {
+      grow_ = 0;
+    }
+    d_last_ = d;
+    // the scale excludes the slaved lag of a stable stick phase, |d| ~ gdot / lambda
+    const double scale = 1e-2 * m.interface().well().width() + 10.0 * m.rate() / lam;
+    if (grow_ >= 20 && std::abs(d) > 1e3 * std::abs(d_start_) && std::abs(d) > scale) {
+      const char* who = rk4_ ? "rk4" : "euler";
+      throw core::Error(std::string("pt ") + who + ": the integration ran away at t = " + num(t) + " (step " +
+                        std::to_string(stats_.steps) + ", dt = " + num(h) +
+                        "): the distance to force balance grew " + num(std::abs(d / d_start_)) + "-fold in " +
+                        std::to_string(grow_) + " steps; the stable step here is dt < " +
+                        num(stable_step(kind(), lam)) + " (lambda = 2G + k0 = " + num(lam) +
+                        ", G = " + num(m.interface().g(t)) + ")");
+    }
+  }
+
   // |R(-z)| of the method on dx/dt = -lambda x, z = h lambda.
   double amplification(double z) const {
     if (!rk4_) return std::abs(1.0 - z);
@@ -474,6 +515,8 @@ class FixedStepSolver : public StateSolver {
   bool rk4_;
   int osc_ = 0;
   double last_dx_ = 0.0;
+  int grow_ = 0;
+  double d_start_ = 0.0, d_last_ = 0.0;
   std::vector<double> k1_, k2_, k3_, k4_, tmp_, yn_, yc_;
 };
 

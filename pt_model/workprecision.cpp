@@ -11,12 +11,13 @@ namespace pt {
 namespace {
 
 WorkPrecisionRow measure(const ModelParams& model, SolverParams sp, double setting, const WorkPrecisionParams& p,
-                         const core::RandomStream& landscape, double reference) {
+                         const core::RandomStream& landscape, double reference,
+                         std::shared_ptr<AgingPropagator> table = nullptr) {
   WorkPrecisionRow row;
   row.solver = to_string(sp.kind);
   row.setting = setting;
   try {
-    const auto st = steady_state(model, sp, p.rate, p.transient_wells, p.wells, 2, landscape);
+    const auto st = steady_state(model, sp, p.rate, p.transient_wells, p.wells, 2, landscape, table);
     row.sigma_mean = st.int_sigma / st.time;
     row.cpu_seconds = st.cpu_seconds;
     row.wells = st.wells_total;
@@ -37,9 +38,10 @@ std::vector<WorkPrecisionRow> work_precision(const ModelParams& model, const Wor
   std::vector<WorkPrecisionRow> rows;
   SolverParams ex;
   ex.kind = SolverKind::exact;
-  auto ref = measure(model, ex, 0.0, p, landscape, 0.0);
+  // the propagator table is a one-time cost per (aging, k0), shared by every rate: built first
+  auto table = make_propagator(model.aging, model.k0);
+  auto ref = measure(model, ex, 0.0, p, landscape, 0.0, table);
   if (ref.status != "ok") throw core::Error("pt workprecision: the exact reference failed: " + ref.status);
-  // time the exact solver again, now with its table built (the build is a one-time cost)
   const double reference = ref.sigma_mean;
   rows.push_back(ref);
   for (auto kind : {SolverKind::cvode, SolverKind::gsl})
