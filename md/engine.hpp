@@ -25,9 +25,10 @@
 // positions scaled affinely with the cell; M a modulus scale, so the relaxation time is about
 // tau_p M / M_true with M_true the packing's uniaxial (or bulk) modulus.
 //
-// Neighbours: a full Verlet list (each pair from both sides, each particle gathers its own
-// force, so results do not depend on the thread count) built from a cell list with cutoff
-// S + skin. Rebuilt when 2 max|non-affine displacement| + (accumulated strain + |ln of the
+// Neighbours: a half Verlet list (pairs i < j after sorting) built from a cell list with cutoff
+// S + skin. Each pair is evaluated once; its force is stored per entry and every particle
+// gathers the forces of its entries and (negated) of the entries naming it, in a fixed order,
+// so results do not depend on the thread count. Rebuilt when 2 max|non-affine displacement| + (accumulated strain + |ln of the
 // cell scaling|) * r_list reaches the skin; particles are sorted by cell at each rebuild.
 // Contact clocks live in the list entries (the formation time on an aging clock that stops when
 // aging is frozen, so only openings and formations write them); a rebuild carries them over by a
@@ -169,6 +170,7 @@ class Engine {
   bool needs_rebuild(double max_disp2) const;
   std::string advice() const;
   double smallest_distance_ratio() const;
+  void build_reverse();
 
   Params params_;
   aging::Aging aging_;
@@ -182,6 +184,10 @@ class Engine {
   // which the contact formed (+inf: not in contact); its age is aging_clock_ - formed_[k]
   std::vector<std::int32_t> nbr_start_, nbr_;
   std::vector<double> formed_;
+  // the transpose of the half list (entries naming each particle as partner) and per-entry
+  // pair forces, for the deterministic Newton-third-law gather
+  std::vector<std::int32_t> rev_start_, rev_;
+  std::vector<double> pfx_, pfy_;
   double aging_clock_ = 0.0;  //!< advances by dt per step unless aging is frozen
   // Verlet bookkeeping: reference positions advected by the affine flow since the last build
   std::vector<double> refx_, refy_;

@@ -163,7 +163,10 @@ void Engine::build_list(bool sort) {
     permute(p_.radius), permute(p_.id), permute(p_.tracer);
     std::vector<std::int32_t> inv(n);
     for (std::size_t k = 0; k < n; ++k) inv[order[k]] = static_cast<std::int32_t>(k);
-    for (auto& o : old) o.i = inv[o.i], o.j = inv[o.j];
+    for (auto& o : old) {
+      const std::int32_t a = inv[o.i], b = inv[o.j];
+      o.i = std::min(a, b), o.j = std::max(a, b);
+    }
     cell_members.resize(n);
     std::iota(cell_members.begin(), cell_members.end(), 0);
   } else {
@@ -203,7 +206,7 @@ void Engine::build_list(bool sort) {
           const int c = cy * ncx + cx;
           for (std::int32_t q = cell_start[c]; q < cell_start[c + 1]; ++q) {
             const std::int32_t j = cell_members[q];
-            if (static_cast<std::size_t>(j) == i) continue;
+            if (static_cast<std::size_t>(j) <= i) continue;  // half list: j > i
             double dx = p_.x[j] - xi, dy = p_.y[j] - yi;
             box_.minimum_image(dx, dy);
             const double cut = ri + p_.radius[j] + skin;
@@ -235,6 +238,7 @@ void Engine::build_list(bool sort) {
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (std::size_t i = 0; i < n; ++i)
     std::copy_n(&tmp[i * cap], count[i], nbr_.begin() + nbr_start_[i]);
+  build_reverse();
 
   // Carry the ages over: old contacts grouped by i and sorted by j, merged with the new rows.
   if (!old.empty()) {
@@ -258,6 +262,19 @@ void Engine::build_list(bool sort) {
   strain_since_build_ = 0.0;
   log_scale_since_build_ = 0.0;
   ++rebuilds_;
+}
+
+// For each particle, the half-list entries that name it as the partner j, ordered by entry.
+void Engine::build_reverse() {
+  const std::size_t n = p_.size();
+  rev_start_.assign(n + 1, 0);
+  for (std::int32_t j : nbr_) ++rev_start_[j + 1];
+  for (std::size_t i = 0; i < n; ++i) rev_start_[i + 1] += rev_start_[i];
+  rev_.resize(nbr_.size());
+  std::vector<std::int32_t> fill(rev_start_.begin(), rev_start_.end() - 1);
+  for (std::size_t e = 0; e < nbr_.size(); ++e) rev_[fill[nbr_[e]]++] = static_cast<std::int32_t>(e);
+  pfx_.assign(nbr_.size(), 0.0);
+  pfy_.assign(nbr_.size(), 0.0);
 }
 
 bool Engine::needs_rebuild(double max_disp2) const {
@@ -285,6 +302,7 @@ struct ForceArgs {
   double *fx, *fy;
   const std::int32_t *start, *nbr;
   double* formed;
+  double *pfx, *pfy;  // per entry: the pair force on i from j (0 when not in contact)
   LeesEdwardsBox box;
   double c, drag, v0, alpha, clock;
   const aging::Aging* aging;
@@ -336,6 +354,8 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
   const std::int32_t* __restrict nbr = a.nbr;
   const std::int32_t* __restrict start = a.start;
   double* __restrict formed = a.formed;
+  double* __restrict pfx = a.pfx;
+  double* __restrict pfy = a.pfy;
   double ixx = 0, ixy = 0, iyy = 0, dxx = 0, dxy = 0, dyx = 0, dyy = 0;
   const double lim2 = a.min_ratio2;
   std::int64_t nc = 0, too_close = 0;
@@ -379,6 +399,7 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
         if (touch != (f0 != kOpen)) formed[k] = touch ? clock : kOpen;  // formed or opened
         B.dx[m] = dx, B.dy[m] = dy, B.r2[m] = r2, B.s[m] = sij;
         B.dvx[m] = vx[j] + jv - vxi, B.dvy[m] = vy[j] - vyi, B.k[m] = k;
+        pfx[k] = 0.0, pfy[k] = 0.0;
         m += touch;
       }
       cnt[i - ib] = m - m0;
@@ -413,8 +434,10 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
         }
         const double fxc = fr * dx, fyc = fr * dy;
         const double fxd = c * B.dvx[q], fyd = c * B.dvy[q];  // ContactDashpot
-        fxi += fxc + fxd;
-        fyi += fyc + fyd;
+        const double fxp = fxc + fxd, fyp = fyc + fyd;
+        pfx[B.k[q]] = fxp, pfy[B.k[q]] = fyp;
+        fxi += fxp;
+        fyi += fyp;
         ixx += fxc * dx;
         ixy += fxc * dy;
         iyy += fyc * dy;
@@ -447,7 +470,7 @@ void Engine::compute_forces_and_kick(bool kick) {
   std::vector<BlockSums> sums(nb);
   ForceArgs a{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
               p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
-              box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
+              pfx_.data(),  pfy_.data(),      box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
               aging_clock_, &aging_,          0.0,          1.0,          0.0,
               params_.min_distance_ratio * params_.min_distance_ratio};
   int mode = 2;
@@ -476,9 +499,24 @@ void Engine::compute_forces_and_kick(bool kick) {
       force_range<3>(a, i0, i1, s, buf);
     else
       force_range<2>(a, i0, i1, s, buf);
-    // second half kick (unit mass) and kinetic stress relative to the flow
+  }
+#pragma omp parallel for schedule(static) num_threads(nt)
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+    BlockSums& s = sums[b];
+    // Newton's third law: subtract the pair forces of the entries naming i as partner, in
+    // entry order; then the second half kick (unit mass) and the kinetic stress.
+    const double* __restrict pfx = pfx_.data();
+    const double* __restrict pfy = pfy_.data();
     double kxx = 0, kxy = 0, kyy = 0;
     for (std::size_t i = i0; i < i1; ++i) {
+      double gx = 0.0, gy = 0.0;
+      for (std::int32_t q = rev_start_[i]; q < rev_start_[i + 1]; ++q) {
+        gx += pfx[rev_[q]];
+        gy += pfy[rev_[q]];
+      }
+      p_.fx[i] -= gx;
+      p_.fy[i] -= gy;
       if (kick) {
         p_.vx[i] += half * p_.fx[i];
         p_.vy[i] += half * p_.fy[i];
@@ -499,12 +537,12 @@ void Engine::compute_forces_and_kick(bool kick) {
     t.contacts += s.contacts;
   }
   const double inv_a = 1.0 / box_.area();
-  const double h = 0.5 * inv_a;  // the full list counts each pair twice
+  const double h = inv_a;  // each pair once (half list)
   obs_.interaction = {h * t.ixx, h * t.ixy, h * t.iyx, h * t.iyy};
   obs_.dissipative = {h * t.dxx, h * t.dxy, h * t.dyx, h * t.dyy};
   obs_.kinetic = {-inv_a * t.kxx, -inv_a * t.kxy, -inv_a * t.kxy, -inv_a * t.kyy};
   obs_.kinetic_energy = t.ke;
-  obs_.contacts = t.contacts / 2;
+  obs_.contacts = t.contacts;
   obs_.min_distance_ratio = t.too_close ? smallest_distance_ratio() : 1.0;
 }
 
@@ -622,19 +660,16 @@ Analysis Engine::analyze(bool per_particle) const {
   const std::size_t n = p_.size();
   const SoftDiskElastic el;
   const AgingWell well{params_.v0, params_.alpha};
-  if (per_particle) r.g_tot.assign(n, 0.0);
+  std::vector<double> gsum(per_particle ? n : 0, 0.0);
+  std::vector<int> gcnt(per_particle ? n : 0, 0);
   double sum_g = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     r.kinetic_energy += 0.5 * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);
-    double gi = 0.0;
-    int ci = 0;
     for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
       if (formed_[k] == kOpen) continue;
       const std::int32_t j = nbr_[k];
       const double g = aging_.value(aging_clock_ - formed_[k]);
-      gi += g;
-      ++ci;
-      if (static_cast<std::size_t>(j) < i) continue;  // each pair once below
+      if (per_particle) gsum[i] += g, gsum[j] += g, ++gcnt[i], ++gcnt[j];
       double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
       box_.minimum_image(dx, dy);
       const double d = std::sqrt(dx * dx + dy * dy), s = p_.radius[i] + p_.radius[j];
@@ -643,7 +678,10 @@ Analysis Engine::analyze(bool per_particle) const {
       sum_g += g;
       ++r.contacts;
     }
-    if (per_particle) r.g_tot[i] = ci ? gi / ci : 0.0;
+  }
+  if (per_particle) {
+    r.g_tot.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) r.g_tot[i] = gcnt[i] ? gsum[i] / gcnt[i] : 0.0;
   }
   r.mean_g = r.contacts ? sum_g / static_cast<double>(r.contacts) : 0.0;
   return r;
@@ -653,8 +691,9 @@ std::vector<Engine::Contact> Engine::contacts() const {
   std::vector<Contact> c;
   for (std::size_t i = 0; i < p_.size(); ++i)
     for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
-      if (formed_[k] != kOpen && p_.id[i] < p_.id[nbr_[k]])
-        c.push_back({p_.id[i], p_.id[nbr_[k]], aging_clock_ - formed_[k]});
+      if (formed_[k] != kOpen)
+        c.push_back({std::min(p_.id[i], p_.id[nbr_[k]]), std::max(p_.id[i], p_.id[nbr_[k]]),
+                     aging_clock_ - formed_[k]});
   std::sort(c.begin(), c.end(), [](const Contact& a, const Contact& b) {
     return a.i != b.i ? a.i < b.i : a.j < b.j;
   });
@@ -665,7 +704,7 @@ std::vector<std::pair<std::int32_t, std::int32_t>> Engine::list_pairs() const {
   std::vector<std::pair<std::int32_t, std::int32_t>> v;
   for (std::size_t i = 0; i < p_.size(); ++i)
     for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
-      if (static_cast<std::int32_t>(i) < nbr_[k]) v.emplace_back(static_cast<std::int32_t>(i), nbr_[k]);
+      v.emplace_back(static_cast<std::int32_t>(i), nbr_[k]);
   std::sort(v.begin(), v.end());
   return v;
 }
@@ -681,7 +720,8 @@ double Engine::bytes_per_particle() const {
   double b = 0;
   b += 9.0 * sizeof(double) * p_.x.capacity();  // x y vx vy fx fy radius refx refy
   b += sizeof(std::int32_t) * p_.id.capacity() + p_.tracer.capacity();
-  b += sizeof(std::int32_t) * (nbr_start_.capacity() + nbr_.capacity()) + sizeof(double) * formed_.capacity();
+  b += sizeof(std::int32_t) * (nbr_start_.capacity() + nbr_.capacity() + rev_start_.capacity() + rev_.capacity());
+  b += sizeof(double) * (formed_.capacity() + pfx_.capacity() + pfy_.capacity());
   return b / n;
 }
 
@@ -763,6 +803,7 @@ Engine Engine::load_state(const std::string& in, const aging::Aging& aging) {
   for (auto j : e.nbr_)
     if (j < 0 || static_cast<std::uint64_t>(j) >= n)
       throw core::Error("md: checkpoint state is inconsistent (neighbour index)");
+  e.build_reverse();
   e.params_.validate("checkpoint md.");
   return e;
 }
