@@ -9,8 +9,9 @@ target_link_libraries(md PUBLIC aging core PRIVATE agingshear_warnings)
 if(AGINGSHEAR_OPENMP)
   target_link_libraries(md PUBLIC OpenMP::OpenMP_CXX)
 endif()
-# The force loop is the hot path: -O3 and no errno on sqrt (no change to results; no
+# The force loop is the hot path: -O3, no errno on sqrt and no FP traps (lets the branch-free
+# pair loop vectorise; neither changes a result), no FMA contraction; no
 # -march=native and no -ffast-math, so the binary runs on any x86-64 and results are exact).
 if(CMAKE_BUILD_TYPE STREQUAL "Release" OR CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
-  target_compile_options(md PRIVATE -O3 -fno-math-errno)
+  target_compile_options(md PRIVATE -O3 -fno-math-errno -fno-trapping-math -ffp-contract=off)
 endif()

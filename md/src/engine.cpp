@@ -22,7 +22,7 @@ namespace {
 // blocks are summed in block order, whatever the thread count.
 constexpr std::size_t kBlock = 256;
 // longest neighbour row (the force pass buffers whole rows)
-constexpr std::int32_t kMaxRow = 1024;
+constexpr std::int32_t kMaxRow = 512;
 // formed_ value of a list entry that is not in contact
 constexpr double kOpen = std::numeric_limits<double>::infinity();
 
@@ -292,7 +292,7 @@ struct BlockSums {
   double ixx = 0, ixy = 0, iyx = 0, iyy = 0;  // interaction: sum f_a d_b (full list: twice)
   double dxx = 0, dxy = 0, dyx = 0, dyy = 0;  // dissipative
   double kxx = 0, kxy = 0, kyy = 0, ke = 0;   // kinetic (second half kick)
-  std::int64_t too_close = 0;  // contacts with d/S below the limit
+  double min_ratio2 = 1.0;  // smallest (d/S)^2 of the contacts
   std::int64_t contacts = 0;  // full list: twice
   char pad[64];
 };
@@ -308,158 +308,161 @@ struct ForceArgs {
   const aging::Aging* aging;
   double g_const;  // G when the law is constant
   double tau0, g0; // the logarithmic law, inlined
-  double min_ratio2;  // (md.min_distance_ratio)^2
 };
 
-// The force pass works on batches of particles. Pass A, over all list entries of the batch:
-// minimum-image separation, relative velocity (image velocity shifted across the boundary), and
-// a branch-free compaction of the entries in contact (d < S) into buffers; the clocks of contacts
-// that opened are reset and those of new contacts started (rare, so the branches predict well).
-// Pass B, element-wise over the buffered contacts (vectorised: see contact_math): d, the
-// repulsion's radial factor. Pass C, scalar and in list order (so sums do not depend on
-// anything but the state): the aging term in its blend zone, the dashpot, the per-particle force
-// and the stress sums.
-constexpr int kBuf = 1024;
+// The force pass works on batches of particles whose list entries (contiguous in the CSR list)
+// fit a buffer. Pass A, element-wise over the batch's entries and free of branches (so it
+// vectorises; compiled for AVX2 where the CPU has it, with the same IEEE results as the SSE2
+// clone: no FMA contraction, no reassociation): minimum-image separation across the sheared
+// boundary, contact test d < S, the repulsion's radial factor, the dashpot with the image
+// velocity, and the pair force of each entry (0 when not in contact). Pass B, scalar and in list
+// order (so sums depend on nothing but the state): contact clocks (formed / opened), the aging
+// term in its blend zone, the per-particle sums and the stress sums.
+constexpr int kBuf = 512;
+constexpr int kLanes = 4;  // explicit partial sums: the order is fixed by the source, not the ISA
 
-struct ContactBuffer {
-  alignas(64) double dx[kBuf], dy[kBuf], r2[kBuf], s[kBuf], dvx[kBuf], dvy[kBuf], d[kBuf], fr[kBuf];
-  std::int32_t k[kBuf];
+struct EntryBuffer {
+  alignas(64) double dx[kBuf], dy[kBuf], pb[kBuf], touch[kBuf];
+  alignas(64) double t[8][kBuf];  // stress terms per entry: int xx, xy, yy; diss xx, xy, yx, yy;
+                                  // and (d/S)^2 of contacts (1 otherwise), for the overlap check
+  alignas(64) std::int32_t own[kBuf];
 };
 
-// fr = V_el'(d)/d = 2 (d - S)/d, d = sqrt(r2): element-wise, compiled for AVX2 where the CPU has
-// it (same IEEE results as the SSE2 clone: no FMA contraction, no reassociation).
+struct Geometry {
+  double lx, ly, hlx, hly, off, jump, c;
+  double alpha, blend;  // aging blend: pb = blend (1 - u^2) / (w d) inside alpha S < d < S, blend = 1.5 V0
+};
+
 #if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-void contact_math(int m, const double* __restrict r2, const double* __restrict s,
-                  double* __restrict d, double* __restrict fr) {
+void entry_math(int m, const Geometry g, const std::int32_t* __restrict own, const std::int32_t* __restrict nbr,
+                const double* __restrict x, const double* __restrict y, const double* __restrict vx,
+                const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
+                double* __restrict pfx, double* __restrict pfy, double* __restrict sums) {
+  const double one_m_alpha = 1.0 - g.alpha, one_p_alpha = 1.0 + g.alpha;
   for (int q = 0; q < m; ++q) {
-    const double dq = std::sqrt(r2[q]);
-    d[q] = dq;
-    fr[q] = 2.0 * (dq - s[q]) / dq;
+    const std::int32_t i = own[q], j = nbr[q];
+    double dx = x[j] - x[i], dy = y[j] - y[i];
+    // image selection as 0/1 factors (x - 0*L == x exactly, so this equals the branchy form)
+    const double up = dy > g.hly ? 1.0 : 0.0, dn = dy < -g.hly ? 1.0 : 0.0;
+    dy = dy - up * g.ly + dn * g.ly;
+    dx = dx - up * g.off + dn * g.off;
+    const double jv = (dn - up) * g.jump;
+    for (int f = 0; f < 2; ++f) {
+      const double hi = dx > g.hlx ? 1.0 : 0.0, lo = dx < -g.hlx ? 1.0 : 0.0;
+      dx = dx - hi * g.lx + lo * g.lx;
+    }
+    const double r2 = dx * dx + dy * dy;
+    const double sij = r[i] + r[j];
+    const double touch = r2 < sij * sij ? 1.0 : 0.0;
+    const double d = std::sqrt(r2);
+    const double fr = touch * (2.0 * (d - sij) / d);  // SoftDiskElastic: V'(d)/d
+    const double cm = touch * g.c;                    // ContactDashpot
+    const double fxd = cm * (vx[j] + jv - vx[i]), fyd = cm * (vy[j] - vy[i]);
+    // AgingWell blend zone factor (to be multiplied by G): V_ag'(d)/d
+    const double w = one_m_alpha * sij;
+    const double u = (one_p_alpha * sij - 2.0 * d) / w;
+    const double inblend = (d > g.alpha * sij ? 1.0 : 0.0) * touch;
+    B.pb[q] = inblend * (g.blend * (1.0 - u * u) / (w * d));
+    B.dx[q] = dx, B.dy[q] = dy, B.touch[q] = touch;
+    const double fxc = fr * dx, fyc = fr * dy;
+    pfx[q] = fxc + fxd;
+    pfy[q] = fyc + fyd;
+    B.t[0][q] = fxc * dx, B.t[1][q] = fxc * dy, B.t[2][q] = fyc * dy;
+    B.t[3][q] = fxd * dx, B.t[4][q] = fxd * dy, B.t[5][q] = fyd * dx, B.t[6][q] = fyd * dy;
+    B.t[7][q] = touch * (r2 / (sij * sij)) + (1.0 - touch);
+  }
+  double mn[kLanes] = {1.0, 1.0, 1.0, 1.0};
+  {
+    int q = 0;
+    for (; q + kLanes <= m; q += kLanes)
+      for (int l = 0; l < kLanes; ++l) mn[l] = B.t[7][q + l] < mn[l] ? B.t[7][q + l] : mn[l];
+    for (; q < m; ++q) mn[0] = B.t[7][q] < mn[0] ? B.t[7][q] : mn[0];
+  }
+  for (int l = 0; l < kLanes; ++l) sums[7] = mn[l] < sums[7] ? mn[l] : sums[7];
+  // stress sums in kLanes explicit partial sums (same order whatever the vector width)
+  for (int c = 0; c < 7; ++c) {
+    double acc[kLanes] = {0.0, 0.0, 0.0, 0.0};
+    int q = 0;
+    for (; q + kLanes <= m; q += kLanes)
+      for (int l = 0; l < kLanes; ++l) acc[l] += B.t[c][q + l];
+    for (; q < m; ++q) acc[q % kLanes] += B.t[c][q];
+    sums[c] += (acc[0] + acc[1]) + (acc[2] + acc[3]);
   }
 }
 
 template <int kAging>  // 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
-void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, ContactBuffer& B) {
-  const double lx = a.box.lx, ly = a.box.ly, hlx = 0.5 * lx, hly = 0.5 * ly;
-  const double off = a.box.offset, jump = a.box.velocity_jump(), rate = a.box.rate;
-  const double c = a.c, clock = a.clock, alpha = a.alpha, v0 = a.v0;
-  const double one_m_alpha = 1.0 - alpha, one_p_alpha = 1.0 + alpha;
-  const double* __restrict x = a.x;
-  const double* __restrict y = a.y;
-  const double* __restrict vx = a.vx;
-  const double* __restrict vy = a.vy;
-  const double* __restrict r = a.r;
-  const std::int32_t* __restrict nbr = a.nbr;
+void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
+  const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
+                     a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0};
+  const double hly = geo.hly, rate = a.box.rate;
+  const double clock = a.clock;
   const std::int32_t* __restrict start = a.start;
   double* __restrict formed = a.formed;
   double* __restrict pfx = a.pfx;
   double* __restrict pfy = a.pfy;
-  double ixx = 0, ixy = 0, iyy = 0, dxx = 0, dxy = 0, dyx = 0, dyy = 0;
-  const double lim2 = a.min_ratio2;
-  std::int64_t nc = 0, too_close = 0;
-  static_assert(kBlock <= kBuf, "a block's particles index cnt");
-  std::int32_t cnt[kBuf];
+  double sums[8] = {0, 0, 0, 0, 0, 0, 0, 1.0};
+  double ag[3] = {0, 0, 0};  // aging's share of the interaction stress: xx, xy, yy
+  std::int64_t nc = 0;
   std::size_t i = i0;
   while (i < i1) {
-    // pass A over as many particles as fit in the buffer (rows are at most kBuf long)
+    // the batch: particles [ib, iend), entries [e0, e1) with e1 - e0 <= kBuf
     const std::size_t ib = i;
-    int m = 0;
-    for (; i < i1; ++i) {
-      const std::int32_t kb = start[i], ke = start[i + 1];
-      if (m + (ke - kb) > kBuf) break;
-      const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = r[i];
-      const int m0 = m;
-      for (std::int32_t k = kb; k < ke; ++k) {
-        const std::int32_t j = nbr[k];
-        double dx = x[j] - xi, dy = y[j] - yi;
-        double jv = 0.0;
-        if (dy > hly) {
-          dy -= ly;
-          dx -= off;
-          jv = -jump;
-        } else if (dy < -hly) {
-          dy += ly;
-          dx += off;
-          jv = jump;
-        }
-        if (dx > hlx)
-          dx -= lx;
-        else if (dx < -hlx)
-          dx += lx;
-        if (dx > hlx)
-          dx -= lx;
-        else if (dx < -hlx)
-          dx += lx;
-        const double r2 = dx * dx + dy * dy;
-        const double sij = ri + r[j];
-        const bool touch = r2 < sij * sij;
-        const double f0 = formed[k];
-        if (touch != (f0 != kOpen)) formed[k] = touch ? clock : kOpen;  // formed or opened
-        B.dx[m] = dx, B.dy[m] = dy, B.r2[m] = r2, B.s[m] = sij;
-        B.dvx[m] = vx[j] + jv - vxi, B.dvy[m] = vy[j] - vyi, B.k[m] = k;
-        pfx[k] = 0.0, pfy[k] = 0.0;
-        m += touch;
-      }
-      cnt[i - ib] = m - m0;
+    const std::int32_t e0 = start[ib];
+    while (i < i1 && start[i + 1] - e0 <= kBuf) {
+      for (std::int32_t e = start[i]; e < start[i + 1]; ++e) B.own[e - e0] = static_cast<std::int32_t>(i);
+      ++i;
     }
     const std::size_t iend = i;
-    contact_math(m, B.r2, B.s, B.d, B.fr);
-    // pass C, in list order
-    int q = 0;
+    const int m = start[iend] - e0;
+    entry_math(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, sums);
+    // contact clocks: formed or opened (rare: the branch predicts well)
+    for (int q = 0; q < m; ++q) {
+      const bool touch = B.touch[q] != 0.0;
+      nc += touch;
+      if (touch != (formed[e0 + q] != kOpen)) formed[e0 + q] = touch ? clock : kOpen;
+    }
+    // the aging attraction G(tau) V_ag' in its blend zone, for the few entries inside it
+    if constexpr (kAging > 0) {
+      for (int q = 0; q < m; ++q) {
+        if (B.pb[q] == 0.0) continue;
+        double g;
+        if constexpr (kAging == 1) {
+          g = a.g_const;
+        } else {
+          const double age = clock - formed[e0 + q];
+          if constexpr (kAging == 3)
+            g = a.g0 + std::log1p(age / a.tau0);
+          else
+            g = a.aging->value(age);
+        }
+        const double fr = g * B.pb[q], dx = B.dx[q], dy = B.dy[q];
+        const double fx = fr * dx, fy = fr * dy;
+        pfx[e0 + q] += fx;
+        pfy[e0 + q] += fy;
+        ag[0] += fx * dx, ag[1] += fx * dy, ag[2] += fy * dy;
+      }
+    }
+    // per-particle sums, in list order
     for (std::size_t p = ib; p < iend; ++p) {
       double fxi = 0.0, fyi = 0.0;
-      const int qe = q + cnt[p - ib];
-      for (; q < qe; ++q) {
-        const double dx = B.dx[q], dy = B.dy[q], sij = B.s[q];
-        double fr = B.fr[q];
-        if constexpr (kAging > 0) {
-          const double d = B.d[q];
-          if (d > alpha * sij) {  // AgingWell blend zone
-            const double w = one_m_alpha * sij;
-            const double u = (one_p_alpha * sij - 2.0 * d) / w;
-            double g;
-            if constexpr (kAging == 1) {
-              g = a.g_const;
-            } else {
-              const double age = clock - formed[B.k[q]];
-              if constexpr (kAging == 3)
-                g = a.g0 + std::log1p(age / a.tau0);
-              else
-                g = a.aging->value(age);
-            }
-            fr = (2.0 * (d - sij) + g * 1.5 * v0 * (1.0 - u * u) / w) / d;
-          }
-        }
-        const double fxc = fr * dx, fyc = fr * dy;
-        const double fxd = c * B.dvx[q], fyd = c * B.dvy[q];  // ContactDashpot
-        const double fxp = fxc + fxd, fyp = fyc + fyd;
-        pfx[B.k[q]] = fxp, pfy[B.k[q]] = fyp;
-        fxi += fxp;
-        fyi += fyp;
-        ixx += fxc * dx;
-        ixy += fxc * dy;
-        iyy += fyc * dy;
-        dxx += fxd * dx;
-        dxy += fxd * dy;
-        dyx += fyd * dx;
-        dyy += fyd * dy;
-        too_close += B.r2[q] < lim2 * (sij * sij);
+      for (std::int32_t e = start[p]; e < start[p + 1]; ++e) {
+        fxi += pfx[e];
+        fyi += pfy[e];
       }
       if (a.drag > 0.0) {
-        fxi -= a.drag * (vx[p] - rate * (y[p] - hly));
-        fyi -= a.drag * vy[p];
+        fxi -= a.drag * (a.vx[p] - rate * (a.y[p] - hly));
+        fyi -= a.drag * a.vy[p];
       }
       a.fx[p] = fxi;
       a.fy[p] = fyi;
     }
-    nc += m;
   }
-  s.ixx += ixx, s.ixy += ixy, s.iyx += ixy, s.iyy += iyy;
-  s.dxx += dxx, s.dxy += dxy, s.dyx += dyx, s.dyy += dyy;
-  s.too_close += too_close;
+  s.ixx += sums[0] + ag[0], s.ixy += sums[1] + ag[1], s.iyx += sums[1] + ag[1], s.iyy += sums[2] + ag[2];
+  s.dxx += sums[3], s.dxy += sums[4], s.dyx += sums[5], s.dyy += sums[6];
   s.contacts += nc;
+  s.min_ratio2 = sums[7];
 }
 
 }  // namespace
@@ -471,8 +474,7 @@ void Engine::compute_forces_and_kick(bool kick) {
   ForceArgs a{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
               p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
               pfx_.data(),  pfy_.data(),      box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
-              aging_clock_, &aging_,          0.0,          1.0,          0.0,
-              params_.min_distance_ratio * params_.min_distance_ratio};
+              aging_clock_, &aging_,          0.0,          1.0,          0.0};
   int mode = 2;
   if (params_.v0 == 0.0) {
     mode = 0;
@@ -490,7 +492,7 @@ void Engine::compute_forces_and_kick(bool kick) {
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     BlockSums& s = sums[b];
-    static thread_local ContactBuffer buf;
+    static thread_local EntryBuffer buf;
     if (mode == 0)
       force_range<0>(a, i0, i1, s, buf);
     else if (mode == 1)
@@ -533,7 +535,7 @@ void Engine::compute_forces_and_kick(bool kick) {
     t.ixx += s.ixx, t.ixy += s.ixy, t.iyx += s.iyx, t.iyy += s.iyy;
     t.dxx += s.dxx, t.dxy += s.dxy, t.dyx += s.dyx, t.dyy += s.dyy;
     t.kxx += s.kxx, t.kxy += s.kxy, t.kyy += s.kyy, t.ke += s.ke;
-    t.too_close += s.too_close;
+    t.min_ratio2 = std::min(t.min_ratio2, s.min_ratio2);
     t.contacts += s.contacts;
   }
   const double inv_a = 1.0 / box_.area();
@@ -543,7 +545,7 @@ void Engine::compute_forces_and_kick(bool kick) {
   obs_.kinetic = {-inv_a * t.kxx, -inv_a * t.kxy, -inv_a * t.kxy, -inv_a * t.kyy};
   obs_.kinetic_energy = t.ke;
   obs_.contacts = t.contacts;
-  obs_.min_distance_ratio = t.too_close ? smallest_distance_ratio() : 1.0;
+  obs_.min_distance_ratio = std::sqrt(t.min_ratio2);
 }
 
 // ---------------------------------------------------------------------------------------------
