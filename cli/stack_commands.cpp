@@ -155,8 +155,8 @@ void run_stop(const RunOptions& opt) {
   });
   for (const auto& r : res) {
     const std::string tag = r.frozen ? "frozen" : "aging";
-    core::CsvWriter tr(out / ("stop_trace_" + tag + ".csv"), {"t", "sigma"});
-    for (std::size_t k = 0; k < r.t.size(); ++k) tr.row({r.t[k], r.sigma[k]});
+    core::CsvWriter tr(out / ("stop_trace_" + tag + ".csv"), {"t", "sigma", "max_rate"});
+    for (std::size_t k = 0; k < r.t.size(); ++k) tr.row({r.t[k], r.sigma[k], r.max_rate[k]});
     tr.commit();
     write_profile(out / ("stop_profile_" + tag + ".csv"), r.frame_t, r.profile);
     core::CsvWriter ev(out / ("aftershocks_" + tag + ".csv"),
@@ -171,16 +171,18 @@ void run_stop(const RunOptions& opt) {
     for (const auto& e : r.events) crossings += e.crossings;
     info.result(tag, {{"aftershocks", r.events.size()},
                       {"aftershock_crossings", crossings},
-                      {"settle_crossings", r.settle_crossings},
+                      {"relaxation_crossings", r.relaxation.crossings},
+                      {"relaxation_duration", r.relaxation.t_end},
                       {"sigma_at_stop", r.sigma.empty() ? 0.0 : r.sigma.front()},
                       {"sigma_at_end", r.sigma.empty() ? 0.0 : r.sigma.back()},
                       {"band_at_stop", band_json(r.band_at_stop)}});
     core::info("stack stop (" + tag + "): " + std::to_string(r.events.size()) + " aftershocks (" +
-               std::to_string(crossings) + " crossings) after the settle time; band at stop " +
+               std::to_string(crossings) + " crossings) after the relaxation (" + std::to_string(r.relaxation.crossings) +
+               " crossings over " + fmt(r.relaxation.t_end) + "); band at stop " +
                std::to_string(r.band_at_stop.width) + " layers");
   }
   info.result("t_stop", res[0].t_stop);
-  core::plot("stack_stop.py", {out.string(), fmt(stp.settle_time)});
+  core::plot("stack_stop.py", {out.string()});
   info.write(out);
 }
 

@@ -74,8 +74,8 @@ void StopParams::validate(const std::string& p) const {
   require(rate > 0 && std::isfinite(rate), p + "stop_rate", rate, "must be > 0");
   require(drive_strain > 0 && std::isfinite(drive_strain), p + "stop_strain", drive_strain, "must be > 0");
   require(wait > 0 && std::isfinite(wait), p + "stop_wait", wait, "must be > 0");
-  require(settle_time >= 0 && settle_time < wait, p + "settle_time", settle_time, "must be in [0, stop_wait)");
   require(event_gap > 0 && std::isfinite(event_gap), p + "event_gap", event_gap, "must be > 0");
+  require(rest_rate > 0 && std::isfinite(rest_rate), p + "rest_rate", rest_rate, "must be > 0");
 }
 
 void sample_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem) {
@@ -215,7 +215,7 @@ FlowCurveResult flow_curve(const StackParams& sp, const SolverParams& solver, co
   res.wall_seconds = std::chrono::duration<double>(w1 - w0).count();
   const double lo = *std::min_element(sweep.rates.begin(), sweep.rates.end());
   const double hi = *std::max_element(sweep.rates.begin(), sweep.rates.end());
-  res.single = single_interface_curve(sp, pt::log_range(lo / 3, hi * 30, sweep.single_rates), sweep.single_strain,
+  res.single = single_interface_curve(sp, pt::log_range(lo / 3, hi * 3, sweep.single_rates), sweep.single_strain,
                                       root);
   res.single_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w1).count();
   res.lever = lever_rule(res.single, res.points, sp.layers);
@@ -246,7 +246,7 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
   integ->on_cross = [&](const Crossing& c) {
     hits.push_back({c.t - ts, c.layer, model.sigma(c.t, integ->x().data())});
   };
-  std::vector<double> xf = integ->x();
+  std::vector<double> xf = integ->x(), v(xf.size());
   const double dfr = p.wait / p.frames;
   int next_frame = 1;
   for (int k = 0; k < p.samples; ++k) {
@@ -262,29 +262,46 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
     integ->advance_to(tk);
     res.t.push_back(tk - ts);
     res.sigma.push_back(model.sigma(tk, integ->x().data()));
+    model.velocity(tk, integ->x().data(), v.data());
+    double vmax = 0.0;
+    for (double vi : v) vmax = std::max(vmax, std::abs(vi));
+    res.max_rate.push_back(vmax);
     if (core::stop_requested()) throw core::Error("stack stop: interrupted");
   }
-  // group the crossings after the settle time into events
-  std::vector<Hit> late;
-  for (const auto& h : hits) (h.t <= p.settle_time ? void(++res.settle_crossings) : late.push_back(h));
+  // group the crossings into events (gaps > event_gap). An event is an aftershock when the
+  // stack was at rest (every slip rate < rest_rate at every sample) for the event_gap before it;
+  // the others are the run-out of the slip under way at the stop (the relaxation).
+  std::vector<SlipEvent> all;
   std::set<int> layers;
-  for (std::size_t i = 0; i < late.size(); ++i) {
-    if (i == 0 || late[i].t - late[i - 1].t > p.event_gap) {
-      if (i > 0) res.events.back().layers = int(layers.size());
+  for (std::size_t i = 0; i < hits.size(); ++i) {
+    if (i == 0 || hits[i].t - hits[i - 1].t > p.event_gap) {
+      if (i > 0) all.back().layers = int(layers.size());
       layers.clear();
       SlipEvent e;
-      e.t_start = late[i].t;
-      e.first_layer = late[i].layer;
-      e.sigma_start = late[i].sigma;
-      res.events.push_back(e);
+      e.t_start = hits[i].t;
+      e.first_layer = hits[i].layer;
+      e.sigma_start = hits[i].sigma;
+      all.push_back(e);
     }
-    auto& e = res.events.back();
-    e.t_end = late[i].t;
-    e.sigma_end = late[i].sigma;
+    auto& e = all.back();
+    e.t_end = hits[i].t;
+    e.sigma_end = hits[i].sigma;
     ++e.crossings;
-    layers.insert(late[i].layer);
+    layers.insert(hits[i].layer);
   }
-  if (!res.events.empty()) res.events.back().layers = int(layers.size());
+  if (!all.empty()) all.back().layers = int(layers.size());
+  for (const auto& e : all) {
+    bool rest = e.t_start > p.event_gap;
+    for (std::size_t k = 0; k < res.t.size() && res.t[k] < e.t_start; ++k)
+      if (res.t[k] >= e.t_start - p.event_gap && res.max_rate[k] >= p.rest_rate) rest = false;
+    if (rest) {
+      res.events.push_back(e);
+    } else {
+      res.relaxation.crossings += e.crossings;
+      res.relaxation.t_end = e.t_end;
+      res.relaxation.layers = std::max(res.relaxation.layers, e.layers);
+    }
+  }
   return res;
 }
 
@@ -334,8 +351,8 @@ StopParams stop_from_config(const core::Config& cfg) {
   s.rate = cfg.get_double("stack.stop_rate");
   s.drive_strain = cfg.get_double("stack.stop_strain");
   s.wait = cfg.get_double("stack.stop_wait");
-  s.settle_time = cfg.get_double("stack.settle_time");
   s.event_gap = cfg.get_double("stack.event_gap");
+  s.rest_rate = cfg.get_double("stack.rest_rate");
   s.samples = int(std::clamp<std::int64_t>(cfg.get_int("stack.samples"), 2, 100000000));
   s.frames = int(std::clamp<std::int64_t>(cfg.get_int("stack.frames"), 1, 100000));
   s.validate();

@@ -107,8 +107,8 @@ struct StopParams {
   double rate = 0.01;
   double drive_strain = 30.0;
   double wait = 2000.0;
-  double settle_time = 20.0;
   double event_gap = 5.0;
+  double rest_rate = 1e-4;     //!< the stack is at rest when every slip rate is below this
   int samples = 2000;
   int frames = 200;
   void validate(const std::string& prefix = "stack.") const;
@@ -127,8 +127,9 @@ struct StopResult {
   std::vector<double> t, sigma;               //!< samples over the wait (t since the stop)
   std::vector<double> frame_t;
   std::vector<std::vector<double>> profile;   //!< slip rates per frame over the wait
-  std::int64_t settle_crossings = 0;          //!< crossings within settle_time of the stop
-  std::vector<SlipEvent> events;              //!< aftershocks: after settle_time
+  std::vector<double> max_rate;               //!< largest |dx_i/dt| at each sample
+  SlipEvent relaxation;                       //!< the slips that run out the drive's motion (crossings, last time)
+  std::vector<SlipEvent> events;              //!< aftershocks: slips that start from rest
   Band band_at_stop;                          //!< band of the last fifth of the drive
 };
 

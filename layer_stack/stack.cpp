@@ -32,6 +32,8 @@ void StackParams::validate(const std::string& p) const {
   interface.validate(p);
   if (!std::isfinite(coupling) || coupling < 0)
     throw core::Error(p + "coupling = " + num(coupling) + " is out of range: must be >= 0");
+  if (!std::isfinite(initial_age) || initial_age < 0)
+    throw core::Error(p + "initial_age = " + num(initial_age) + " is out of range: must be >= 0");
   if (coupling_kind == CouplingKind::rejuvenation && coupling > 1)
     throw core::Error(p + "coupling = " + num(coupling) +
                       " is out of range: the rejuvenation strength must be in [0, 1]");
@@ -45,6 +47,8 @@ LayerStack::LayerStack(const StackParams& params, double rate, const core::Rando
   layers_.reserve(std::size_t(n_));
   for (int i = 0; i < n_; ++i)
     layers_.emplace_back(params.interface.landscape, params.interface.aging, root.split(std::uint64_t(i)));
+  if (params.initial_age > 0)
+    for (auto& l : layers_) l.place(0, -params.initial_age);
   mdiag_.assign(std::size_t(n_), 1.0 + 2.0 * eta_);
   mobility_.factor(n_, mdiag_.data(), eta_, 0.0);
   tmp_.assign(std::size_t(n_), 0.0);
@@ -131,7 +135,8 @@ std::string default_toml() {
 #   sigma = (k0/N) (N gdot t - sum_i x_i),   (M v)_i = -dV_i/dx_i + sigma,   M = I + eta L
 layers = 64              # number of interfaces N, >= 1
 coupling_kind = "viscous"  # viscous: eta couples adjacent slip rates | rejuvenation: a crossing rewinds the neighbours' clocks
-coupling = 2.0           # viscous: eta >= 0; rejuvenation: c in [0, 1] (age -> (1 - c) age); 0 = mean field
+coupling = 3.0           # viscous: eta >= 0; rejuvenation: c in [0, 1] (age -> (1 - c) age); 0 = mean field
+initial_age = 1000.0     # age of every well at t = 0, >= 0: 0 = fresh wells (tier 1's start), large = an aged sample
 # Per-interface PT parameters (tier 1's, same meaning as pt.*).
 k0 = 0.3                 # spring constant per interface, > 0
 delta_min = 0.5          # smallest well width, > 0
@@ -144,27 +149,28 @@ rtol = 1e-7              # relative tolerance of cvode, in (0, 1)
 atol = 1e-9              # absolute tolerance of cvode, > 0
 dt = 0.02                # step of euler, > 0
 # stack run: one rate.
-rate = 0.01              # imposed shear rate gdot per layer (total rate N gdot), > 0
-strain = 40.0            # imposed strain gdot t after the transient, > 0
-transient_strain = 10.0  # skipped first, >= 0
+rate = 0.3               # imposed shear rate gdot per layer (total rate N gdot), > 0 (0.3: the band regime)
+strain = 60.0            # imposed strain gdot t after the transient, > 0
+transient_strain = 20.0  # skipped first (start-up yield of the aged sample), >= 0
 samples = 4000           # stress samples (uniform in t) after the transient, >= 2
 frames = 200             # slip-rate profile frames (heat-map columns), >= 1
 band_window = 10         # frames averaged for the band over time, >= 1
 band_threshold = 0.5     # a layer slides if its window-averaged slip rate > threshold * max rate, in (0, 1)
 # stack flowcurve: rates from a list, or (list empty) a log range rate_min..rate_max with rate_points.
 rates = []
-rate_min = 1e-3
-rate_max = 1.0
+rate_min = 0.05          # stick-slip below ~0.1, one band up to ~1.5, uniform above
+rate_max = 2.5
 rate_points = 8
 blocks = 16              # blocks for the standard error of the mean, >= 2
 single_rates = 24        # rates of the single-interface (N = 1) flow curve for the lever rule, >= 2
 single_strain = 100.0    # strain per single-interface rate, > 0
 # stack stop: drive into a band, stop the drive, keep aging (and the frozen-aging control).
-stop_rate = 0.01         # drive rate before the stop, > 0
+stop_rate = 0.3          # drive rate before the stop, > 0
 stop_strain = 30.0       # strain driven before the stop, > 0
 stop_wait = 2000.0       # time waited after the stop, > 0
-settle_time = 20.0       # slips within this time after the stop belong to the main shock, >= 0
 event_gap = 5.0          # crossings closer than this in time form one event, > 0
+rest_rate = 1e-4         # an event that starts after event_gap with every slip rate below this is an
+                         # aftershock (a slip from rest); the others run out the drive's motion, > 0
 )" + aging::default_toml("exp_saturation");
 }
 
@@ -176,6 +182,7 @@ StackParams stack_from_config(const core::Config& cfg) {
   p.layers = int(layers);
   p.coupling_kind = parse_coupling(cfg.get_string("stack.coupling_kind"));
   p.coupling = cfg.get_double("stack.coupling");
+  p.initial_age = cfg.get_double("stack.initial_age");
   p.interface.k0 = cfg.get_double("stack.k0");
   p.interface.landscape.delta_min = cfg.get_double("stack.delta_min");
   p.interface.landscape.delta_max = cfg.get_double("stack.delta_max");

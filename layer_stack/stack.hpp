@@ -49,6 +49,7 @@ struct StackParams {
   pt::ModelParams interface;       //!< k0, landscape and aging law of every interface (tier 1)
   CouplingKind coupling_kind = CouplingKind::viscous;
   double coupling = 1.0;           //!< eta (viscous, >= 0) or c (rejuvenation, in [0, 1])
+  double initial_age = 0.0;        //!< age of every well at t = 0 (0: fresh, as tier 1; large: an aged sample)
   void validate(const std::string& prefix = "stack.") const;
 };
 
@@ -61,7 +62,8 @@ struct Crossing {
 
 class LayerStack {
  public:
-  //! Layer i draws its landscape from root.split(i); every x_i starts at the centre of well 0.
+  //! Layer i draws its landscape from root.split(i); every x_i starts at the centre of well 0,
+  //! entered at t = -initial_age.
   LayerStack(const StackParams& params, double rate, const core::RandomStream& root);
 
   int size() const { return n_; }

@@ -1,0 +1,55 @@
+"""stack_flowcurve.py DIR LAYERS GDOT0 SIGMA0: the stack's flow curve beside the single-interface
+(tier-1) curve, and band width against rate beside the lever rule delta/N = gdot/gdot_0."""
+import os
+import sys
+
+import numpy as np
+
+from common import plt, read_csv, save, usage
+
+usage(4, "DIR LAYERS GDOT0 SIGMA0")
+d, n, g0, s0 = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+fc = read_csv(os.path.join(d, "flowcurve.csv"))
+sg = read_csv(os.path.join(d, "single_flowcurve.csv"))
+rate = np.array(fc["rate"])
+fig, ax = plt.subplots(1, 3, figsize=(15, 4.4))
+ax[0].errorbar(sg["sigma_mean"], sg["rate"], xerr=sg["sigma_std"], fmt="s-", ms=3, color="0.5", alpha=0.7,
+               label="single interface (tier 1, N = 1)")
+ax[0].errorbar(fc["sigma_mean"], rate, xerr=fc["sigma_std"], fmt="o-", ms=5, label=f"stack, N = {n}")
+if s0 > 0:
+    ax[0].axvline(s0, ls=":", color="k", lw=1, label=f"band plateau sigma_0 = {s0:.3g}")
+if g0 > 0:
+    ax[0].axhline(g0, ls="--", color="r", lw=1, label=f"gdot_0 = {g0:.3g}")
+ax[0].set_yscale("log")
+ax[0].set_xlabel("mean stress sigma (bars: fluctuation)")
+ax[0].set_ylabel("imposed rate gdot (per layer)")
+ax[0].legend(fontsize=7)
+ax[0].grid(alpha=0.3)
+ax[0].set_title("flow curves")
+
+ax[1].plot(rate, fc["band_width"], "o-", label="band width (largest run, half max)")
+ax[1].plot(rate, fc["sliding"], "^", mfc="none", label="sliding layers (all runs)")
+if g0 > 0:
+    rr = np.geomspace(rate.min(), rate.max(), 100)
+    ax[1].plot(rr, np.minimum(n * rr / g0, n), "r--", label=f"lever rule N gdot / gdot_0")
+ax[1].set_xscale("log")
+ax[1].set_yscale("log")
+ax[1].set_xlabel("imposed rate gdot")
+ax[1].set_ylabel("layers")
+ax[1].axhline(n, color="0.6", lw=0.8)
+ax[1].legend(fontsize=7)
+ax[1].grid(alpha=0.3, which="both")
+ax[1].set_title("shear band width: the lever rule")
+
+ax[2].plot(rate, fc["band_rate"], "o-", label="slip rate inside the band")
+ax[2].plot(rate, fc["drop_max"], "v-", label="largest stress drop")
+ax[2].plot(rate, fc["clusters"], "x", label="clusters of sliding layers")
+if g0 > 0:
+    ax[2].axhline(g0, ls="--", color="r", lw=1, label="gdot_0")
+ax[2].set_xscale("log")
+ax[2].set_yscale("log")
+ax[2].set_xlabel("imposed rate gdot")
+ax[2].legend(fontsize=7)
+ax[2].grid(alpha=0.3, which="both")
+ax[2].set_title("band rate, stress drops, clusters")
+save(fig, os.path.join(d, "stack_flowcurve.png"))

@@ -1,0 +1,328 @@
+// tests/layer_stack/test_layer_stack.cpp -- tier 2: linear algebra, force balance, N = 1 = tier 1,
+// structured vs dense CVODE vs implicit Euler, uniform flow without aging, band detection,
+// thread independence, the stop protocol's frozen control, and parameter validation.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/threads.hpp"
+#include "layer_stack/band.hpp"
+#include "layer_stack/drivers.hpp"
+#include "layer_stack/solvers.hpp"
+#include "layer_stack/stack.hpp"
+#include "layer_stack/tridiagonal.hpp"
+#include "pt_model/drivers.hpp"
+
+namespace ls = layer_stack;
+
+namespace {
+
+ls::StackParams small_stack(int n, double eta, bool aging = true) {
+  auto cfg = core::Config::from_defaults(ls::default_toml());
+  cfg.set("stack.layers=" + std::to_string(n));
+  cfg.set("stack.coupling=" + std::to_string(eta));
+  cfg.set("stack.initial_age=0");
+  if (!aging) cfg.set("aging.kind=none");
+  return ls::stack_from_config(cfg);
+}
+
+Eigen::MatrixXd dense_of(int n, const std::vector<double>& d, double e, double c) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Constant(n, n, c);
+  for (int i = 0; i < n; ++i) {
+    A(i, i) += d[std::size_t(i)];
+    A(i, (i + 1) % n) -= e;
+    A(i, (i + n - 1) % n) -= e;
+  }
+  return A;
+}
+
+std::string error_of(const std::vector<std::string>& sets) {
+  try {
+    auto cfg = core::Config::from_defaults(ls::default_toml());
+    for (const auto& s : sets) cfg.set(s);
+    ls::stack_from_config(cfg);
+    ls::solver_from_config(cfg);
+    ls::run_from_config(cfg);
+    ls::flowcurve_from_config(cfg);
+    ls::stop_from_config(cfg);
+  } catch (const core::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(PeriodicTridiagonal, MatchesDenseSolveForEverySize) {
+  for (int n : {1, 2, 3, 4, 7, 64}) {
+    for (double e : {0.0, 2.5}) {
+      for (double c : {0.0, 0.37}) {
+        std::vector<double> d(static_cast<std::size_t>(n)), b(static_cast<std::size_t>(n)), z(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) {
+          d[std::size_t(i)] = 1.0 + 2.0 * e + 0.3 * std::sin(1.7 * i) + 0.5;
+          b[std::size_t(i)] = std::cos(0.9 * i) + 0.1 * i;
+        }
+        ls::PeriodicTridiagonal t;
+        t.factor(n, d.data(), e, c);
+        t.solve(b.data(), z.data());
+        const Eigen::MatrixXd A = dense_of(n, d, e, c);
+        const Eigen::VectorXd ref = A.lu().solve(Eigen::Map<Eigen::VectorXd>(b.data(), n));
+        for (int i = 0; i < n; ++i) EXPECT_NEAR(z[std::size_t(i)], ref(i), 1e-12) << "n=" << n << " e=" << e << " c=" << c;
+        std::vector<double> y(static_cast<std::size_t>(n));
+        ls::PeriodicTridiagonal::multiply(n, d.data(), e, c, z.data(), y.data());
+        for (int i = 0; i < n; ++i) EXPECT_NEAR(y[std::size_t(i)], b[std::size_t(i)], 1e-11);
+      }
+    }
+  }
+}
+
+TEST(LayerStack, ForceBalanceAndCouplingForcesSumToZero) {
+  auto sp = small_stack(9, 3.0);
+  ls::LayerStack m(sp, 0.2, core::RandomStream(5));
+  std::vector<double> x(9), f(9), v(9), mv(9);
+  for (int i = 0; i < 9; ++i) x[std::size_t(i)] = 0.2 * std::sin(double(i));
+  const double t = 3.0;
+  m.forces(t, x.data(), f.data());
+  const double s = m.sigma(t, x.data());
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(f[std::size_t(i)] - m.layer(i).force(t, x[std::size_t(i)]), s, 1e-14);
+  m.velocity(t, x.data(), v.data());
+  m.apply_mobility_matrix(v.data(), mv.data());
+  double sum_coupling = 0.0, sum_v = 0.0;
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_NEAR(mv[std::size_t(i)], f[std::size_t(i)], 1e-12);  // M v = f: every layer feels the same sigma
+    sum_coupling += mv[std::size_t(i)] - v[std::size_t(i)];         // eta (L v)_i
+    sum_v += std::abs(v[std::size_t(i)]);
+  }
+  EXPECT_GT(sum_v, 0.1);
+  EXPECT_NEAR(sum_coupling, 0.0, 1e-12);
+}
+
+TEST(LayerStack, StressIsTheSameInEveryLayerThroughARun) {
+  auto sp = small_stack(6, 3.0);
+  ls::LayerStack m(sp, 0.5, core::RandomStream(2));
+  ls::SolverParams so;
+  auto integ = ls::make_integrator(m, so);
+  for (int k = 1; k <= 20; ++k) {
+    integ->advance_to(2.0 * k);
+    std::vector<double> f(6), v(6), mv(6);
+    m.forces(integ->t(), integ->x().data(), f.data());
+    m.velocity(integ->t(), integ->x().data(), v.data());
+    m.apply_mobility_matrix(v.data(), mv.data());
+    const double s = m.sigma(integ->t(), integ->x().data());
+    for (int i = 0; i < 6; ++i) {
+      const double on_layer = mv[std::size_t(i)] - m.layer(i).force(integ->t(), integ->x()[std::size_t(i)]);
+      EXPECT_NEAR(on_layer, s, 1e-9);
+    }
+  }
+  EXPECT_GT(m.crossings(), 10);
+}
+
+TEST(LayerStack, SingleLayerReproducesTierOneOnTheSameLandscape) {
+  // N = 1: sigma = k0 (gdot t - x), the tier-1 equation; compare with tier 1's exact solver.
+  for (double rate : {0.05, 1.0}) {
+    auto sp = small_stack(1, 3.0);
+    const core::RandomStream root(11);
+    pt::TraceParams tp;
+    tp.rates = {rate};
+    tp.strain = 20.0;
+    tp.transient_strain = 2.0;
+    tp.samples = 200;
+    pt::SolverParams exact;
+    const auto ref = pt::trace(sp.interface, exact, rate, tp, root.split(0));
+    ASSERT_GT(ref.size(), 100u);
+    ls::LayerStack m(sp, rate, root);
+    ls::SolverParams so;
+    so.rtol = 1e-10;
+    so.atol = 1e-12;
+    auto integ = ls::make_integrator(m, so);
+    double worst = 0.0;
+    for (const auto& s : ref) {
+      integ->advance_to(s.t);
+      worst = std::max(worst, std::abs(m.sigma(s.t, integ->x().data()) - s.sigma));
+    }
+    EXPECT_LT(worst, 1e-5) << "rate " << rate;
+    EXPECT_GT(m.crossings(), 10);
+  }
+}
+
+TEST(LayerStack, SingleLayerFlowCurveMatchesTierOne) {
+  auto sp = small_stack(1, 0.0);
+  const core::RandomStream root(3);
+  ls::RunParams rp;
+  rp.rate = 0.3;
+  rp.strain = 300.0;
+  rp.transient_strain = 30.0;
+  rp.samples = 20000;
+  rp.frames = 10;
+  rp.band_window = 1;
+  const auto r = ls::run_stack(sp, ls::SolverParams{}, rp, root);
+  const auto single = ls::single_interface_curve(sp, {0.3}, 300.0, root);
+  ASSERT_EQ(single.size(), 1u);
+  EXPECT_NEAR(r.sigma_mean, single[0].sigma_mean, 4.0 * (r.sigma_sem + single[0].sigma_sem) + 0.02);
+}
+
+TEST(Solvers, StructuredCvodeMatchesDenseAndEulerConverges) {
+  auto sp = small_stack(8, 3.0);
+  const core::RandomStream root(7);
+  auto final_state = [&](ls::SolverParams so, std::int64_t& crossings) {
+    ls::LayerStack m(sp, 0.4, root);
+    auto integ = ls::make_integrator(m, so);
+    integ->advance_to(60.0);
+    crossings = m.crossings();
+    return integ->x();
+  };
+  ls::SolverParams cv;
+  cv.rtol = 1e-10;
+  cv.atol = 1e-12;
+  ls::SolverParams dense = cv;
+  dense.kind = ls::SolverKind::cvode_dense;
+  ls::SolverParams eu;
+  eu.kind = ls::SolverKind::euler;
+  std::int64_t c1 = 0, c2 = 0, c3 = 0, c4 = 0;
+  const auto a = final_state(cv, c1);
+  const auto b = final_state(dense, c2);
+  EXPECT_EQ(c1, c2);
+  EXPECT_GT(c1, 5);
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(a[std::size_t(i)], b[std::size_t(i)], 1e-6);
+  double err_coarse = 0.0, err_fine = 0.0;
+  eu.dt = 0.01;
+  const auto e1 = final_state(eu, c3);
+  eu.dt = 0.0025;
+  const auto e2 = final_state(eu, c4);
+  for (int i = 0; i < 8; ++i) {
+    err_coarse = std::max(err_coarse, std::abs(e1[std::size_t(i)] - a[std::size_t(i)]));
+    err_fine = std::max(err_fine, std::abs(e2[std::size_t(i)] - a[std::size_t(i)]));
+  }
+  EXPECT_EQ(c4, c1);
+  EXPECT_LT(err_fine, 0.6 * err_coarse);  // first order: the error falls with the step
+  EXPECT_LT(err_fine, 0.05);
+}
+
+TEST(LayerStack, WithoutAgingTheTimeAveragedProfileIsUniform) {
+  auto sp = small_stack(16, 3.0, false);
+  ls::RunParams rp;
+  rp.rate = 0.3;
+  rp.strain = 150.0;
+  rp.transient_strain = 10.0;
+  rp.samples = 1000;
+  rp.frames = 10;
+  rp.band_window = 1;
+  ls::SolverParams eu;
+  eu.kind = ls::SolverKind::euler;
+  eu.dt = 0.02;
+  const auto r = ls::run_stack(sp, eu, rp, core::RandomStream(4));
+  for (double v : r.mean_profile) EXPECT_NEAR(v / rp.rate, 1.0, 0.1);
+  EXPECT_EQ(r.band.width, 16);
+  EXPECT_EQ(r.band.clusters, 1);
+}
+
+TEST(BandDetection, SyntheticProfiles) {
+  std::vector<double> r(20, 0.01);
+  for (int i = 5; i < 11; ++i) r[std::size_t(i)] = 2.0;
+  auto b = ls::detect_band(r, 0.5);
+  EXPECT_EQ(b.width, 6);
+  EXPECT_DOUBLE_EQ(b.centre, 7.5);
+  EXPECT_NEAR(b.rate, 2.0, 1e-12);
+  EXPECT_EQ(b.clusters, 1);
+  // wrapping around the periodic boundary: layers 17..19 and 0..1
+  std::vector<double> w(20, 0.0);
+  for (int i : {17, 18, 19, 0, 1}) w[std::size_t(i)] = 1.0;
+  b = ls::detect_band(w, 0.5);
+  EXPECT_EQ(b.width, 5);
+  EXPECT_DOUBLE_EQ(b.centre, 19.0);
+  EXPECT_EQ(b.clusters, 1);
+  // two bands: the larger is the band, two clusters
+  std::vector<double> two(30, 0.0);
+  for (int i = 2; i < 5; ++i) two[std::size_t(i)] = 1.0;
+  for (int i = 12; i < 20; ++i) two[std::size_t(i)] = 1.2;
+  b = ls::detect_band(two, 0.5);
+  EXPECT_EQ(b.width, 8);
+  EXPECT_EQ(b.clusters, 2);
+  EXPECT_EQ(b.sliding, 11);
+  // scattered single layers (mean field)
+  std::vector<double> sc(30, 0.0);
+  for (int i = 0; i < 30; i += 5) sc[std::size_t(i)] = 1.0;
+  b = ls::detect_band(sc, 0.5);
+  EXPECT_EQ(b.width, 1);
+  EXPECT_EQ(b.clusters, 6);
+  // uniform, all zero, and below the floor
+  b = ls::detect_band(std::vector<double>(10, 0.3), 0.5);
+  EXPECT_EQ(b.width, 10);
+  b = ls::detect_band(std::vector<double>(10, 0.0), 0.5);
+  EXPECT_EQ(b.width, 0);
+  b = ls::detect_band(std::vector<double>(10, 1e-4), 0.5, 0.01);
+  EXPECT_EQ(b.width, 0);
+  EXPECT_THROW(ls::detect_band(r, 1.5), core::Error);
+}
+
+TEST(FlowCurve, IdenticalForOneAndTwoThreads) {
+  auto sp = small_stack(8, 3.0);
+  ls::RunParams rp;
+  rp.strain = 10.0;
+  rp.transient_strain = 2.0;
+  rp.samples = 200;
+  rp.frames = 10;
+  rp.band_window = 2;
+  ls::FlowCurveParams fp;
+  fp.rates = {0.2, 0.6, 2.0};
+  fp.single_rates = 4;
+  fp.single_strain = 64;
+  core::set_threads(1);
+  const auto a = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(9));
+  core::set_threads(2);
+  const auto b = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(9));
+  core::set_threads(0);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].sigma_mean, b.points[i].sigma_mean);
+    EXPECT_EQ(a.points[i].sigma_std, b.points[i].sigma_std);
+    EXPECT_EQ(a.points[i].band.width, b.points[i].band.width);
+    EXPECT_EQ(a.points[i].mean_profile, b.points[i].mean_profile);
+  }
+  for (std::size_t i = 0; i < a.single.size(); ++i) EXPECT_EQ(a.single[i].sigma_mean, b.single[i].sigma_mean);
+}
+
+TEST(StopProtocol, FrozenAgingGivesNoAftershocks) {
+  auto sp = small_stack(16, 3.0);
+  ls::StopParams p;
+  p.rate = 0.3;
+  p.drive_strain = 15.0;
+  p.wait = 300.0;
+  p.samples = 300;
+  p.frames = 10;
+  const auto frozen = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, true, core::RandomStream(1));
+  EXPECT_TRUE(frozen.events.empty());
+  // once the relaxation has run out nothing moves: the stress is constant
+  const double s_settled = frozen.sigma[std::size_t(frozen.sigma.size() / 2)];
+  EXPECT_NEAR(frozen.sigma.back(), s_settled, 1e-6);
+  EXPECT_LT(frozen.max_rate.back(), 1e-6);
+  const auto aging = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, false, core::RandomStream(1));
+  // with aging the deepening wells pull every layer back toward its well centre: with the drive
+  // held, the stress rises after the relaxation (the loading that can trigger aftershocks)
+  const double s_min = *std::min_element(aging.sigma.begin(), aging.sigma.end());
+  EXPECT_GT(aging.sigma.back() - s_min, 1e-3);
+}
+
+TEST(Params, BadValuesAreRejectedWithTheKeyNamed) {
+  EXPECT_EQ(error_of({}), "");
+  EXPECT_NE(error_of({"stack.layers=0"}).find("stack.layers"), std::string::npos);
+  EXPECT_NE(error_of({"stack.coupling=-1"}).find("stack.coupling"), std::string::npos);
+  EXPECT_NE(error_of({"stack.coupling_kind=rejuvenation", "stack.coupling=2"}).find("stack.coupling"),
+            std::string::npos);
+  EXPECT_NE(error_of({"stack.coupling_kind=glue"}).find("stack.coupling_kind"), std::string::npos);
+  EXPECT_NE(error_of({"stack.k0=0"}).find("stack.k0"), std::string::npos);
+  EXPECT_NE(error_of({"stack.delta_min=2"}).find("stack.delta_min"), std::string::npos);
+  EXPECT_NE(error_of({"stack.solver=rk45"}).find("stack.solver"), std::string::npos);
+  EXPECT_NE(error_of({"stack.rtol=2"}).find("stack.rtol"), std::string::npos);
+  EXPECT_NE(error_of({"stack.rate=0"}).find("stack.rate"), std::string::npos);
+  EXPECT_NE(error_of({"stack.band_threshold=1"}).find("stack.band_threshold"), std::string::npos);
+  EXPECT_NE(error_of({"stack.rates=[0.1, -1]"}).find("stack.rates"), std::string::npos);
+  EXPECT_NE(error_of({"stack.initial_age=-1"}).find("stack.initial_age"), std::string::npos);
+  EXPECT_NE(error_of({"stack.stop_wait=-3"}).find("stack.stop_wait"), std::string::npos);
+  EXPECT_NE(error_of({"aging.tau=-1"}).find("aging.tau"), std::string::npos);
+  EXPECT_THROW(ls::LayerStack(small_stack(4, 1.0), -1.0, core::RandomStream(1)), core::Error);
+}
