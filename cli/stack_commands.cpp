@@ -215,7 +215,7 @@ void register_stack(CLI::App& app) {
 
 void demo_steps_stack(std::vector<std::vector<std::string>>& steps, const std::string& out_root) {
   // A shear band in the reentrant regime, with its slip-rate heat map.
-  steps.push_back({"stack", "run", "--out", out_root + "/stack-run", "--set", "stack.strain=20"});
+  steps.push_back({"stack", "run", "--out", out_root + "/stack-run", "--set", "stack.strain=30"});
 }
 
 }  // namespace cli

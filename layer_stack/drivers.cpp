@@ -152,7 +152,8 @@ RunResult run_stack(const StackParams& sp, const SolverParams& solver, const Run
 }
 
 std::vector<SinglePoint> single_interface_curve(const StackParams& sp, const std::vector<double>& rates,
-                                                double strain, const core::RandomStream& root) {
+                                                double strain, const core::RandomStream& root, double* min_rate,
+                                                double* min_sigma) {
   pt::SolverParams s;  // tier 1's default: the exact event-driven solver
   if (sp.interface.landscape.kind != pt::LandscapeKind::parabolic) s.kind = pt::SolverKind::cvode;
   pt::FlowCurveParams f;
@@ -163,22 +164,26 @@ std::vector<SinglePoint> single_interface_curve(const StackParams& sp, const std
   f.blocks = 16;
   f.reference = false;
   const auto curve = pt::flow_curve(sp.interface, s, f, root);
+  const auto m = pt::find_minimum(curve);
+  if (min_rate) *min_rate = m.reentrant ? m.rate : 0.0;
+  if (min_sigma) *min_sigma = m.reentrant ? m.sigma : 0.0;
   std::vector<SinglePoint> out;
   for (const auto& q : curve.points) out.push_back({q.rate, q.sigma_mean, q.sigma_std, q.sigma_sem});
   return out;
 }
 
-LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers) {
+LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers,
+                     double min_rate, double min_sigma) {
   LeverRule lr;
   if (single.size() < 2) return lr;
   std::size_t imin = 0;
   for (std::size_t i = 1; i < single.size(); ++i)
     if (single[i].sigma_mean < single[imin].sigma_mean) imin = i;
-  lr.gdot_min = single[imin].rate;
-  lr.sigma_min = single[imin].sigma_mean;
+  lr.gdot_min = min_rate > 0 ? min_rate : single[imin].rate;
+  lr.sigma_min = min_rate > 0 ? min_sigma : single[imin].sigma_mean;
   double s0 = 0.0;
   for (const auto& r : stack)
-    if (r.band.clusters == 1 && r.band.width < layers && r.band.width >= 1) {
+    if (r.band.clusters == 1 && r.band.width < layers && r.band.width >= 1 && r.drop_max < 0.1 * r.sigma_mean) {
       s0 += r.sigma_mean;
       ++lr.band_points;
     }
@@ -186,6 +191,9 @@ LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<R
   lr.sigma_0 = s0 / lr.band_points;
   // the rising branch above the minimum: first crossing of sigma_0, log-linear in the rate
   lr.gdot_0 = lr.gdot_min;
+  lr.ok = true;
+  if (lr.sigma_0 <= lr.sigma_min) return lr;
+  lr.ok = false;
   for (std::size_t i = imin; i + 1 < single.size(); ++i) {
     const double a = single[i].sigma_mean, b = single[i + 1].sigma_mean;
     if (a <= lr.sigma_0 && b >= lr.sigma_0 && b > a) {
@@ -215,10 +223,11 @@ FlowCurveResult flow_curve(const StackParams& sp, const SolverParams& solver, co
   res.wall_seconds = std::chrono::duration<double>(w1 - w0).count();
   const double lo = *std::min_element(sweep.rates.begin(), sweep.rates.end());
   const double hi = *std::max_element(sweep.rates.begin(), sweep.rates.end());
+  double mr = 0.0, ms = 0.0;
   res.single = single_interface_curve(sp, pt::log_range(lo / 3, hi * 3, sweep.single_rates), sweep.single_strain,
-                                      root);
+                                      root, &mr, &ms);
   res.single_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w1).count();
-  res.lever = lever_rule(res.single, res.points, sp.layers);
+  res.lever = lever_rule(res.single, res.points, sp.layers, mr, ms);
   return res;
 }
 

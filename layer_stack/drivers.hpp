@@ -9,7 +9,9 @@
 //   delta / N = gdot / gdot_0;
 // gdot_0 is read off the single-interface (tier-1) flow curve: the rate on its rising branch
 // (above its minimum) where its stress equals the stack's plateau stress sigma_0 (the mean stack
-// stress over the rates that show one contiguous band narrower than the stack).
+// stress over the rates that show one contiguous band narrower than the stack); when sigma_0 lies
+// below the curve's minimum (the coupled band slides more easily than a lone interface), gdot_0
+// is the rate of the minimum: the slowest rate at which one interface can slide steadily.
 #pragma once
 
 #include <cstdint>
@@ -94,10 +96,16 @@ struct FlowCurveResult {
 
 //! The single-interface flow curve through tier 1's driver (pt::flow_curve, exact solver) on
 //! landscape root.split(0), the stack's layer-0 landscape, with the stack's interface parameters.
+//! `minimum` (optional) receives tier 1's estimate of the curve's minimum (pt::find_minimum).
 std::vector<SinglePoint> single_interface_curve(const StackParams& stack, const std::vector<double>& rates,
-                                                double strain, const core::RandomStream& root);
-//! gdot_0 from the single curve and the stack points (see the header).
-LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers);
+                                                double strain, const core::RandomStream& root,
+                                                double* min_rate = nullptr, double* min_sigma = nullptr);
+//! gdot_0 from the single curve and the stack points (see the header); min_rate / min_sigma:
+//! the single curve's minimum if known (else the lowest point is used). A stack point counts as
+//! band regime when it shows one contiguous band narrower than the stack and its largest stress
+//! drop is below a tenth of its mean stress (no stick-slip).
+LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers,
+                     double min_rate = 0.0, double min_sigma = 0.0);
 
 FlowCurveResult flow_curve(const StackParams& stack, const SolverParams& solver, const RunParams& run,
                            const FlowCurveParams& sweep, const core::RandomStream& root,

@@ -1,0 +1,45 @@
+"""stack_stop.py DIR: the stop-driving protocol -- stress after the stop with aging on and frozen,
+the slip-rate heat map after the stop, and the aftershocks (times, sizes)."""
+import os
+import sys
+
+import numpy as np
+
+from common import plt, read_csv, save, usage
+
+usage(1, "DIR")
+d = sys.argv[1]
+fig, ax = plt.subplots(2, 2, figsize=(12, 7.5))
+for tag, color in (("aging", "C0"), ("frozen", "C1")):
+    tr = read_csv(os.path.join(d, f"stop_trace_{tag}.csv"))
+    ax[0, 0].plot(tr["t"], tr["sigma"], color=color, label=f"aging {'on' if tag == 'aging' else 'frozen at the stop'}")
+    ax[1, 0].plot(tr["t"], np.maximum(tr["max_rate"], 1e-12), color=color, lw=0.8)
+    ev = read_csv(os.path.join(d, f"aftershocks_{tag}.csv"))
+    if ev["t_start"]:
+        ax[0, 0].plot(ev["t_start"], ev["sigma_start"], "v", color=color, ms=6,
+                      label=f"{len(ev['t_start'])} aftershocks ({tag})")
+ax[0, 0].set_xscale("symlog", linthresh=10)
+ax[0, 0].set_xlabel("time since the stop")
+ax[0, 0].set_ylabel("sigma (drive held)")
+ax[0, 0].legend(fontsize=8)
+ax[0, 0].grid(alpha=0.3)
+ax[1, 0].set_xscale("symlog", linthresh=10)
+ax[1, 0].set_yscale("log")
+ax[1, 0].set_xlabel("time since the stop")
+ax[1, 0].set_ylabel("largest slip rate")
+ax[1, 0].grid(alpha=0.3)
+for k, tag in enumerate(("aging", "frozen")):
+    p = read_csv(os.path.join(d, f"stop_profile_{tag}.csv"))
+    t = np.array(p["t"])
+    layer = np.array(p["layer"]).astype(int)
+    times = np.unique(t)
+    prof = np.zeros((layer.max() + 1, len(times)))
+    prof[layer, np.searchsorted(times, t)] = p["rate"]
+    a = ax[k, 1]
+    im = a.imshow(np.log10(np.maximum(prof, 1e-8)), aspect="auto", origin="lower", cmap="magma", vmin=-8, vmax=0,
+                  extent=[0, times[-1], -0.5, prof.shape[0] - 0.5], interpolation="nearest")
+    a.set_title(f"log10 slip rate after the stop, aging {'on' if tag == 'aging' else 'frozen'}", fontsize=9)
+    a.set_ylabel("layer")
+    a.set_xlabel("time since the stop")
+    fig.colorbar(im, ax=a)
+save(fig, os.path.join(d, "stack_stop.png"))
