@@ -1,3 +1,5 @@
 # bench/md: timing of the MD engine (standalone; the LAMMPS comparison is run_lammps_bench.sh).
 add_executable(md_bench md_bench.cpp)
 target_link_libraries(md_bench PRIVATE md agingshear_warnings)
+add_executable(md_dt_scan md_dt_scan.cpp)
+target_link_libraries(md_dt_scan PRIVATE md agingshear_warnings)

@@ -1,6 +1,7 @@
 // bench/md/md_bench.cpp -- standalone timing of the MD engine on the peer workload.
 //
-// usage: md_bench PACKING.xyz [steps=20000] [threads=1] [v0=0] [warm=1000] [rate=0.002]
+// usage: md_bench PACKING.xyz [steps=20000] [threads=1] [v0=0] [warm=1000] [rate=0.002] [tile=1]
+// tile = K replicates the packing K x K times (N -> K^2 N) for the size scan.
 // Shears the packing (repulsion + dissipation; aging attraction if v0 > 0, G = log(1+s/30)),
 // dt = 0.01, skin 0.5, fixed volume (as the LAMMPS deck), and prints one CSV line:
 //   n,threads,v0,steps,seconds,atom_steps_per_s,rebuilds,bytes_per_particle,cpu_seconds
@@ -28,8 +29,25 @@ int main(int argc, char** argv) {
   v0 = std::abs(v0);
   const long warm = argc > 5 ? std::atol(argv[5]) : 1000;
   const double rate = argc > 6 ? std::atof(argv[6]) : 0.002;
+  const int tile = argc > 7 ? std::atoi(argv[7]) : 1;
   core::set_threads(threads);
-  const md::Snapshot s = md::read_xyz(argv[1]);
+  md::Snapshot s = md::read_xyz(argv[1]);
+  if (tile > 1) {
+    const md::Particles a = s.particles;
+    const std::size_t n0 = a.size();
+    md::Particles& p = s.particles;
+    p.resize(n0 * tile * tile);
+    for (int tx = 0; tx < tile; ++tx)
+      for (int ty = 0; ty < tile; ++ty)
+        for (std::size_t i = 0; i < n0; ++i) {
+          const std::size_t k = (static_cast<std::size_t>(tx) * tile + ty) * n0 + i;
+          p.x[k] = a.x[i] + tx * s.box.lx;
+          p.y[k] = a.y[i] + ty * s.box.ly;
+          p.vx[k] = a.vx[i], p.vy[k] = a.vy[i], p.radius[k] = a.radius[i];
+        }
+    s.box.lx *= tile;
+    s.box.ly *= tile;
+  }
   md::Params p;
   p.v0 = v0;
   p.barostat = md::Barostat::none;

@@ -26,7 +26,10 @@ constexpr std::int32_t kMaxRow = 512;
 // formed_ value of a list entry that is not in contact
 constexpr double kOpen = std::numeric_limits<double>::infinity();
 
-int nthreads() { return std::max(1, core::threads()); }
+// Threads for a loop over n particles: small systems run on one thread (a fork/join per loop
+// costs more than it saves, badly so when the cores are shared). Results do not depend on it.
+constexpr std::size_t kParallelMin = 2048;
+int nthreads_for(std::size_t n) { return n < kParallelMin ? 1 : std::max(1, core::threads()); }
 
 std::string num(double v) {
   std::ostringstream s;
@@ -178,7 +181,7 @@ void Engine::build_list(bool sort) {
   std::vector<std::int32_t> tmp;
   std::vector<std::int32_t> count(n);
   const double skin = params_.skin;
-  const int nt = nthreads();
+  const int nt = nthreads_for(n);
   for (;;) {
     tmp.assign(n * cap, 0);
     bool overflow = false;
@@ -487,7 +490,7 @@ void Engine::compute_forces_and_kick(bool kick) {
   }
   const double half = 0.5 * params_.dt;
   const double rate = box_.rate, hly = 0.5 * box_.ly;
-  const int nt = nthreads();
+  const int nt = nthreads_for(n);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
@@ -575,7 +578,7 @@ void Engine::step() {
   // Half kick, drift, affine scaling, wrap; advect the reference points with the affine flow.
   double max_move2 = 0.0, max_disp2 = 0.0;
   const LeesEdwardsBox box = box_;
-  const int nt = nthreads();
+  const int nt = nthreads_for(n);
 #pragma omp parallel for schedule(static) num_threads(nt) reduction(max : max_move2, max_disp2)
   for (std::size_t i = 0; i < n; ++i) {
     double vx = p_.vx[i] + half * p_.fx[i];
@@ -639,7 +642,7 @@ std::string Engine::advice() const {
          num(gmax) + "; the attractive zone's stiffness grows as G V0/(1-alpha)^2)";
   else
     s += " looks small enough (stable estimate " + num(est) +
-         "); check the strain rate, the pressure or the starting configuration";
+         "); check the strain rate, the pressure, the starting configuration, or whether the attraction G V0 is strong enough to collapse the packing";
   return s + ". Reduce md.dt and resume from the last good checkpoint.";
 }
 

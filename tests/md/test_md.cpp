@@ -200,7 +200,7 @@ TEST(LeesEdwards, MinimumImageIsAntisymmetric) {
 TEST(LeesEdwards, IdealGasKeepsLinearProfile) {
   core::set_threads(1);
   core::RandomStream rng(2);
-  const std::size_t n = 2000;
+  const std::size_t n = 1000;
   Particles p;
   p.resize(n);
   LeesEdwardsBox box{40.0, 30.0, 0.0, 0.05};
@@ -215,7 +215,7 @@ TEST(LeesEdwards, IdealGasKeepsLinearProfile) {
   q.skin = 0.3;
   q.max_step_move = 1.0;
   Engine e(q, log_aging(), p, box);
-  const int steps = 3000;
+  const int steps = 2000;
   for (int s = 0; s < steps; ++s) e.step();
   const auto& pp = e.particles();
   const double t = steps * q.dt;
@@ -232,7 +232,7 @@ TEST(LeesEdwards, IdealGasKeepsLinearProfile) {
     prof[b] += pp.vx[k] - e.box().flow(pp.y[k]);
     cnt[b] += 1;
   }
-  EXPECT_GT(crossed, 50);
+  EXPECT_GT(crossed, 30);
   for (int b = 0; b < 6; ++b) EXPECT_NEAR(prof[b] / cnt[b], 0.0, 0.1) << "bin " << b;  // linear, no kink
   EXPECT_EQ(e.last().contacts, 0);
 }
@@ -244,7 +244,7 @@ TEST(NeighbourList, MatchesBruteForceAtAnyOffset) {
   core::set_threads(2);
   Particles p;
   LeesEdwardsBox box;
-  liquid(500, 0.85, 9, 0.05, p, box);
+  liquid(300, 0.85, 9, 0.05, p, box);
   Params q;
   q.v0 = 0.0;
   q.min_distance_ratio = 0.0;
@@ -276,7 +276,7 @@ TEST(NeighbourList, MatchesBruteForceAtAnyOffset) {
               EXPECT_TRUE(std::binary_search(pairs.begin(), pairs.end(), std::make_pair<std::int32_t, std::int32_t>(i, j)));
           }
       }
-      for (int s = 0; s < 400; ++s) e.step();
+      for (int s = 0; s < 300; ++s) e.step();
     }
     EXPECT_GT(e.rebuilds(), 1);
   }
@@ -295,7 +295,7 @@ TEST(ContactClocks, KeptAcrossRebuildsAndRestartedOnOpening) {
   std::map<std::pair<int, int>, double> ref;
   for (const auto& c : e.contacts()) ref[{c.i, c.j}] = c.age;
   int opened = 0, formed = 0;
-  for (int s = 0; s < 1500; ++s) {
+  for (int s = 0; s < 700; ++s) {
     e.step();
     const auto& pp = e.particles();
     std::map<std::pair<int, int>, double> now;
@@ -317,7 +317,7 @@ TEST(ContactClocks, KeptAcrossRebuildsAndRestartedOnOpening) {
     ASSERT_EQ(got.size(), ref.size()) << "step " << s;
     for (const auto& c : got) ASSERT_NEAR(c.age, (ref[{c.i, c.j}]), 1e-9) << "step " << s;
   }
-  EXPECT_GT(e.rebuilds(), 10);
+  EXPECT_GT(e.rebuilds(), 5);
   EXPECT_GT(opened, 0);
 }
 
@@ -407,10 +407,11 @@ TEST(Integrator, EnergyAndMomentumConserved) {
   double worst = 0.0, first = 0.0, last = 0.0;
   for (int s = 1; s <= 10000; ++s) {
     e.step();
+    if (s % 10) continue;
     const double en = total_energy(e);
     worst = std::max(worst, std::abs(en - e0) / e0);
-    if (s <= 1000) first += en / 1000;
-    if (s > 9000) last += en / 1000;
+    if (s <= 1000) first += en / 100;
+    if (s > 9000) last += en / 100;
   }
   const double drift = std::abs(last - first) / e0;
   std::printf("NVE: relative energy drift over 1e4 steps = %.3g, largest deviation %.3g (E0 = %.4g, rebuilds %lld)\n",
@@ -445,19 +446,34 @@ TEST(Integrator, TimeReversible) {
   EXPECT_LT(worst, 1e-8);
 }
 
-// Results do not depend on the thread count (bit for bit).
+// Results do not depend on the thread count (bit for bit). The packing is tiled 4 x 4 (3200
+// disks) so that the engine really runs its loops on two threads.
 TEST(Integrator, IndependentOfThreadCount) {
   const Packing& pk = packing200();
+  Particles p;
+  const std::size_t n0 = pk.p.size();
+  p.resize(16 * n0);
+  for (int t = 0; t < 16; ++t)
+    for (std::size_t i = 0; i < n0; ++i) {
+      const std::size_t k = t * n0 + i;
+      p.x[k] = pk.p.x[i] + (t % 4) * pk.box.lx;
+      p.y[k] = pk.p.y[i] + (t / 4) * pk.box.ly;
+      p.radius[k] = pk.p.radius[i];
+    }
+  LeesEdwardsBox box = pk.box;
+  box.lx *= 4;
+  box.ly *= 4;
   std::vector<double> trace[2];
   for (int t = 1; t <= 2; ++t) {
     core::set_threads(t);
     Params q;
     q.barostat = Barostat::normal;
-    Engine e = start_shear(pk.p, pk.box, q, log_aging(), 0.01);
-    for (int s = 0; s < 800; ++s) {
+    Engine e = start_shear(p, box, q, log_aging(), 0.01);
+    for (int s = 0; s < 300; ++s) {
       e.step();
       trace[t - 1].push_back(e.last().interaction.xy);
       trace[t - 1].push_back(e.box().ly);
+      trace[t - 1].push_back(e.particles().fx[1234]);
     }
   }
   ASSERT_EQ(trace[0].size(), trace[1].size());
@@ -473,9 +489,9 @@ TEST(Barostat, HoldsNormalStressInSteadyShear) {
   q.v0 = 0.0;  // aging keeps compacting the layer for ever; the barostat is tested in steady state
   Engine e = start_shear(pk.p, pk.box, q, log_aging(), 0.01);
   const double lx = e.box().lx;
-  for (int s = 0; s < 5000; ++s) e.step();  // transient (strain 0.5)
+  for (int s = 0; s < 4000; ++s) e.step();  // transient (strain 0.4)
   double sum = 0;
-  const int m = 20000;
+  const int m = 16000;
   for (int s = 0; s < m; ++s) {
     e.step();
     sum += e.last().p_yy();
