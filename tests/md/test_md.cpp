@@ -628,3 +628,24 @@ TEST(Memory, UnderOneKibPerParticle) {
   Engine e(Params{}, log_aging(), pk.p, pk.box);
   EXPECT_LT(e.bytes_per_particle(), 1024.0);
 }
+
+// The engine inlines the logarithmic law; it must agree with aging::value (here through a
+// bounded log with tau1 = 1e300, which takes the generic path) for aged contacts.
+TEST(Engine, InlinedLogLawMatchesAgingLibrary) {
+  core::set_threads(1);
+  const Packing& pk = packing200();
+  Params q;
+  q.alpha = 0.9;  // many contacts in the blend zone
+  auto run = [&](const aging::Aging& ag) {
+    Engine e = start_shear(pk.p, pk.box, q, ag, 0.01);
+    e.set_all_ages(500.0);
+    return e;
+  };
+  const Engine a = run(log_aging());
+  const Engine b = run(aging::Aging{aging::BoundedLog{30.0, 1e300, 0.0}, false});
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.particles().size(); ++i)
+    worst = std::max(worst, std::abs(a.particles().fx[i] - b.particles().fx[i]));
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_NE(a.last().interaction.xy, Engine(q, const_aging(0.0), pk.p, pk.box).last().interaction.xy);
+}
