@@ -104,12 +104,25 @@ void sample_statistics(const std::vector<double>& v, int blocks, double& mean, d
 
 RunResult run_stack(const StackParams& sp, const SolverParams& solver, const RunParams& p,
                     const core::RandomStream& root) {
-  const double c0 = cpu_now();
   LayerStack model(sp, p.rate, root);
   auto integ = make_integrator(model, solver);
+  return continue_run(*integ, p);
+}
+
+RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
+  const double c0 = cpu_now();
+  auto* integ = &integ_ref;
+  LayerStack& model = integ->model();
+  const auto stats0 = integ->stats();
+  const std::int64_t crossings_before = model.crossings();
+  if (model.rate() != p.rate) {
+    model.set_rate(integ->t(), p.rate);
+    integ->restart();
+  }
   RunResult res;
   res.rate = p.rate;
-  const double t0 = p.transient_strain / p.rate, t1 = (p.transient_strain + p.strain) / p.rate;
+  const double start = integ->t();
+  const double t0 = start + p.transient_strain / p.rate, t1 = t0 + p.strain / p.rate;
   integ->advance_to(t0);
   const std::int64_t cross0 = model.crossings();
   // merged output times: samples and frame ends
@@ -145,8 +158,11 @@ RunResult run_stack(const StackParams& sp, const SolverParams& solver, const Run
   sample_statistics(res.sigma, p.blocks, res.sigma_mean, res.sigma_std, res.sigma_sem);
   res.drop_max = largest_drop(res.sigma);
   res.crossings = model.crossings() - cross0;
-  res.crossings_total = model.crossings();
+  res.crossings_total = model.crossings() - crossings_before;
   res.stats = integ->stats();
+  res.stats.steps -= stats0.steps;
+  res.stats.rhs_evals -= stats0.rhs_evals;
+  res.stats.restarts -= stats0.restarts;
   res.cpu_seconds = cpu_now() - c0;
   return res;
 }
@@ -212,13 +228,26 @@ FlowCurveResult flow_curve(const StackParams& sp, const SolverParams& solver, co
   FlowCurveResult res;
   const auto w0 = std::chrono::steady_clock::now();
   res.points.resize(sweep.rates.size());
-  core::parallel_for(sweep.rates.size(), [&](std::size_t i) {
-    RunParams p = run;
-    p.rate = sweep.rates[i];
-    p.keep_profile = false;
-    res.points[i] = run_stack(sp, solver, p, root);  // same landscapes at every rate
-    if (tick) tick();
-  });
+  if (sweep.continuation) {
+    // one stack, the rates in the order given, each starting from the state the last one left
+    LayerStack model(sp, sweep.rates.front(), root);
+    auto integ = make_integrator(model, solver);
+    for (std::size_t i = 0; i < sweep.rates.size(); ++i) {
+      RunParams p = run;
+      p.rate = sweep.rates[i];
+      p.keep_profile = false;
+      res.points[i] = continue_run(*integ, p);
+      if (tick) tick();
+    }
+  } else {
+    core::parallel_for(sweep.rates.size(), [&](std::size_t i) {
+      RunParams p = run;
+      p.rate = sweep.rates[i];
+      p.keep_profile = false;
+      res.points[i] = run_stack(sp, solver, p, root);  // same landscapes at every rate
+      if (tick) tick();
+    });
+  }
   const auto w1 = std::chrono::steady_clock::now();
   res.wall_seconds = std::chrono::duration<double>(w1 - w0).count();
   const double lo = *std::min_element(sweep.rates.begin(), sweep.rates.end());
@@ -351,6 +380,10 @@ FlowCurveParams flowcurve_from_config(const core::Config& cfg) {
   }
   f.single_rates = int(std::clamp<std::int64_t>(cfg.get_int("stack.single_rates"), -1, 100000));
   f.single_strain = cfg.get_double("stack.single_strain");
+  const auto sweep = cfg.get_string("stack.sweep");
+  if (sweep != "independent" && sweep != "continuation")
+    throw core::Error("stack.sweep = \"" + sweep + "\" is unknown: must be independent or continuation");
+  f.continuation = sweep == "continuation";
   f.validate();
   return f;
 }

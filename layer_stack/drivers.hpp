@@ -63,6 +63,10 @@ struct RunResult {
 RunResult run_stack(const StackParams& stack, const SolverParams& solver, const RunParams& p,
                     const core::RandomStream& root);
 
+//! Goes on from the integrator's current state: sets the drive rate to p.rate (if it differs),
+//! skips p.transient_strain, then measures over p.strain.
+RunResult continue_run(Integrator& integ, const RunParams& p);
+
 //! Mean, std and block-mean sem of samples.
 void sample_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem);
 
@@ -70,6 +74,9 @@ struct FlowCurveParams {
   std::vector<double> rates;
   int single_rates = 24;
   double single_strain = 100.0;
+  //! false: every rate from the same fresh start, in parallel; true: one stack swept through the
+  //! rates in the order given, each from the state of the last (a rate ramp; serial)
+  bool continuation = false;
   void validate(const std::string& prefix = "stack.") const;
 };
 

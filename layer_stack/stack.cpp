@@ -161,6 +161,7 @@ rates = []
 rate_min = 0.05          # stick-slip below ~0.1, one band up to ~1.5, uniform above
 rate_max = 2.5
 rate_points = 8
+sweep = "independent"    # independent: each rate from the start, in parallel | continuation: one stack ramped through the rates in order
 blocks = 16              # blocks for the standard error of the mean, >= 2
 single_rates = 24        # rates of the single-interface (N = 1) flow curve for the lever rule, >= 2
 single_strain = 100.0    # strain per single-interface rate, > 0

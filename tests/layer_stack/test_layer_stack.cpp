@@ -286,6 +286,30 @@ TEST(FlowCurve, IdenticalForOneAndTwoThreads) {
   for (std::size_t i = 0; i < a.single.size(); ++i) EXPECT_EQ(a.single[i].sigma_mean, b.single[i].sigma_mean);
 }
 
+TEST(FlowCurve, ContinuationOfOneRateEqualsAnIndependentRun) {
+  auto sp = small_stack(8, 3.0);
+  ls::RunParams rp;
+  rp.strain = 8.0;
+  rp.transient_strain = 2.0;
+  rp.samples = 100;
+  rp.frames = 4;
+  rp.band_window = 1;
+  ls::FlowCurveParams fp;
+  fp.rates = {0.4};
+  fp.single_rates = 3;
+  fp.single_strain = 64;
+  const auto a = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(4));
+  fp.continuation = true;
+  const auto b = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(4));
+  EXPECT_EQ(a.points[0].sigma_mean, b.points[0].sigma_mean);
+  EXPECT_EQ(a.points[0].mean_profile, b.points[0].mean_profile);
+  // a ramp 0.4 -> 0.8 goes on from the first state: its transient starts where the first run ended
+  fp.rates = {0.4, 0.8};
+  const auto c = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(4));
+  EXPECT_EQ(c.points[0].sigma_mean, a.points[0].sigma_mean);
+  EXPECT_GT(c.points[1].crossings_total, 0);
+}
+
 TEST(StopProtocol, FrozenAgingGivesNoAftershocks) {
   auto sp = small_stack(16, 3.0);
   ls::StopParams p;
