@@ -100,12 +100,14 @@ void run_flowcurve(const RunOptions& opt) {
 
   core::CsvWriter csv(out / "flowcurve.csv",
                       {"rate", "sigma_mean", "sigma_std", "sigma_sem", "band_width", "band_rate", "band_centre",
-                       "sliding", "clusters", "participation", "drop_max", "crossings", "cpu_seconds"});
+                       "sliding", "clusters", "participation", "window_width", "window_rate", "window_sliding",
+                       "window_clusters", "drop_max", "crossings", "cpu_seconds"});
   std::int64_t crossings = 0;
   double cpu = 0.0;
   for (const auto& p : fc.points) {
     csv.row({p.rate, p.sigma_mean, p.sigma_std, p.sigma_sem, double(p.band.width), p.band.rate, p.band.centre,
-             double(p.band.sliding), double(p.band.clusters), p.band.participation, p.drop_max,
+             double(p.band.sliding), double(p.band.clusters), p.band.participation, p.window_width, p.window_rate,
+             p.window_sliding, p.window_clusters, p.drop_max,
              double(p.crossings_total), p.cpu_seconds});
     crossings += p.crossings_total;
     cpu += p.cpu_seconds;

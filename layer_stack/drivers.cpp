@@ -155,6 +155,21 @@ RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
   }
   res.mean_profile = slip_rates(integ->x(), x_start, t1 - t0);
   res.band = detect_band(res.mean_profile, p.band_threshold, p.band_threshold * p.rate);
+  std::size_t used = 0;
+  for (std::size_t f = std::size_t(p.band_window) - 1; f < res.frame_bands.size(); ++f) {
+    const auto& b = res.frame_bands[f];
+    res.window_width += b.width;
+    res.window_rate += b.rate;
+    res.window_sliding += b.sliding;
+    res.window_clusters += b.clusters;
+    ++used;
+  }
+  if (used > 0) {
+    res.window_width /= double(used);
+    res.window_rate /= double(used);
+    res.window_sliding /= double(used);
+    res.window_clusters /= double(used);
+  }
   sample_statistics(res.sigma, p.blocks, res.sigma_mean, res.sigma_std, res.sigma_sem);
   res.drop_max = largest_drop(res.sigma);
   res.crossings = model.crossings() - cross0;
@@ -199,7 +214,8 @@ LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<R
   lr.sigma_min = min_rate > 0 ? min_sigma : single[imin].sigma_mean;
   double s0 = 0.0;
   for (const auto& r : stack)
-    if (r.band.clusters == 1 && r.band.width < layers && r.band.width >= 1 && r.drop_max < 0.1 * r.sigma_mean) {
+    if (r.window_clusters <= 1.5 && r.window_width >= 1 && r.window_width < layers - 0.5 &&
+        r.drop_max < 0.1 * r.sigma_mean) {
       s0 += r.sigma_mean;
       ++lr.band_points;
     }

@@ -51,6 +51,9 @@ struct RunResult {
   std::vector<Band> frame_bands;               //!< per frame: band of the last band_window frames
   std::vector<double> mean_profile;            //!< slip rate of each layer over the whole window
   Band band;                                   //!< band of mean_profile
+  //! Averages over the frames of the band of each window (band_window frames): the band as
+  //! it is at each moment, even when it moves (width, rate, sliding, clusters as in Band).
+  double window_width = 0.0, window_rate = 0.0, window_sliding = 0.0, window_clusters = 0.0;
   double sigma_mean = 0.0, sigma_std = 0.0, sigma_sem = 0.0;
   double drop_max = 0.0;                       //!< largest stress drop (monotone descent of the samples)
   std::int64_t crossings = 0;                  //!< crossings after the transient
@@ -109,8 +112,9 @@ std::vector<SinglePoint> single_interface_curve(const StackParams& stack, const 
                                                 double* min_rate = nullptr, double* min_sigma = nullptr);
 //! gdot_0 from the single curve and the stack points (see the header); min_rate / min_sigma:
 //! the single curve's minimum if known (else the lowest point is used). A stack point counts as
-//! band regime when it shows one contiguous band narrower than the stack and its largest stress
-//! drop is below a tenth of its mean stress (no stick-slip).
+//! band regime when its windowed band (window_*) is narrower than the stack with at most 1.5
+//! clusters on average, and its largest stress drop is below a tenth of its mean stress (no
+//! stick-slip).
 LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers,
                      double min_rate = 0.0, double min_sigma = 0.0);
 

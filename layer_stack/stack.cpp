@@ -34,6 +34,8 @@ void StackParams::validate(const std::string& p) const {
     throw core::Error(p + "coupling = " + num(coupling) + " is out of range: must be >= 0");
   if (!std::isfinite(initial_age) || initial_age < 0)
     throw core::Error(p + "initial_age = " + num(initial_age) + " is out of range: must be >= 0");
+  if (!(rejuvenation >= 0 && rejuvenation <= 1))
+    throw core::Error(p + "rejuvenation = " + num(rejuvenation) + " is out of range: must be in [0, 1]");
   if (coupling_kind == CouplingKind::rejuvenation && coupling > 1)
     throw core::Error(p + "coupling = " + num(coupling) +
                       " is out of range: the rejuvenation strength must be in [0, 1]");
@@ -41,7 +43,8 @@ void StackParams::validate(const std::string& p) const {
 
 LayerStack::LayerStack(const StackParams& params, double rate, const core::RandomStream& root)
     : params_(params), n_(params.layers), k0_(params.interface.k0), rate_(rate),
-      eta_(params.coupling_kind == CouplingKind::viscous ? params.coupling : 0.0) {
+      eta_(params.coupling_kind == CouplingKind::viscous ? params.coupling : 0.0),
+      rejuv_(params.coupling_kind == CouplingKind::rejuvenation ? params.coupling : params.rejuvenation) {
   if (!(rate >= 0) || !std::isfinite(rate))
     throw core::Error("stack rate gdot = " + num(rate) + " is out of range: must be >= 0");
   layers_.reserve(std::size_t(n_));
@@ -117,8 +120,8 @@ void LayerStack::cross(int i, int direction, double t) {
   const double tc = clock(t);
   layers_[std::size_t(i)].enter(direction, tc);
   ++crossings_;
-  if (params_.coupling_kind == CouplingKind::rejuvenation && params_.coupling > 0 && n_ > 1) {
-    const double keep = 1.0 - params_.coupling;
+  if (rejuv_ > 0 && n_ > 1) {
+    const double keep = 1.0 - rejuv_;
     for (int j : {(i + n_ - 1) % n_, (i + 1) % n_}) {
       if (j == i) continue;
       auto& l = layers_[std::size_t(j)];
@@ -136,6 +139,7 @@ std::string default_toml() {
 layers = 64              # number of interfaces N, >= 1
 coupling_kind = "viscous"  # viscous: eta couples adjacent slip rates | rejuvenation: a crossing rewinds the neighbours' clocks
 coupling = 3.0           # viscous: eta >= 0; rejuvenation: c in [0, 1] (age -> (1 - c) age); 0 = mean field
+rejuvenation = 0.0       # with viscous coupling: also rewind the neighbours' clocks at a crossing, age -> (1 - c) age, c in [0, 1]
 initial_age = 1000.0     # age of every well at t = 0, >= 0: 0 = fresh wells (tier 1's start), large = an aged sample
 # Per-interface PT parameters (tier 1's, same meaning as pt.*).
 k0 = 0.3                 # spring constant per interface, > 0
@@ -184,6 +188,7 @@ StackParams stack_from_config(const core::Config& cfg) {
   p.coupling_kind = parse_coupling(cfg.get_string("stack.coupling_kind"));
   p.coupling = cfg.get_double("stack.coupling");
   p.initial_age = cfg.get_double("stack.initial_age");
+  p.rejuvenation = cfg.get_double("stack.rejuvenation");
   p.interface.k0 = cfg.get_double("stack.k0");
   p.interface.landscape.delta_min = cfg.get_double("stack.delta_min");
   p.interface.landscape.delta_max = cfg.get_double("stack.delta_max");

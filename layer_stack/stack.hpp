@@ -49,6 +49,7 @@ struct StackParams {
   pt::ModelParams interface;       //!< k0, landscape and aging law of every interface (tier 1)
   CouplingKind coupling_kind = CouplingKind::viscous;
   double coupling = 1.0;           //!< eta (viscous, >= 0) or c (rejuvenation, in [0, 1])
+  double rejuvenation = 0.0;       //!< with viscous coupling: an additional rejuvenation strength c in [0, 1]
   double initial_age = 0.0;        //!< age of every well at t = 0 (0: fresh, as tier 1; large: an aged sample)
   void validate(const std::string& prefix = "stack.") const;
 };
@@ -97,8 +98,8 @@ class LayerStack {
 
   //! Edge roots: r[2i] = x_i - right_i, r[2i+1] = x_i - left_i.
   void edge_roots(const double* x, double* r) const;
-  //! Layer i enters its next (+1) or previous (-1) well at t; rejuvenation coupling acts on
-  //! the neighbours. Recorded in the crossing counter.
+  //! Layer i enters its next (+1) or previous (-1) well at t; rejuvenation (coupling_kind
+  //! rejuvenation, or the extra `rejuvenation` strength) rewinds the neighbours' clocks.
   void cross(int i, int direction, double t);
 
   const pt::Interface& layer(int i) const { return layers_[std::size_t(i)]; }
@@ -117,6 +118,7 @@ class LayerStack {
   double u0_ = 0.0, t_drive_ = 0.0;
   double t_freeze_ = std::numeric_limits<double>::infinity();
   double eta_;  // viscous coupling (0 for rejuvenation)
+  double rejuv_;  // rejuvenation strength c
   std::vector<pt::Interface> layers_;
   PeriodicTridiagonal mobility_;  // M, factorised once
   std::vector<double> mdiag_;     // diagonal of M: 1 + 2 eta

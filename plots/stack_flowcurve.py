@@ -29,6 +29,7 @@ ax[0].set_title("flow curves")
 
 ax[1].plot(rate, fc["band_width"], "o-", label="band width (largest run, half max)")
 ax[1].plot(rate, fc["sliding"], "^", mfc="none", label="sliding layers (all runs)")
+ax[1].plot(rate, fc["window_sliding"], "s", mfc="none", label="sliding layers, mean over windows")
 if g0 > 0:
     rr = np.geomspace(rate.min(), rate.max(), 100)
     ax[1].plot(rr, np.minimum(n * rr / g0, n), "r--", label=f"lever rule N gdot / gdot_0")
