@@ -346,6 +346,9 @@ TEST(Params, BadValuesAreRejectedWithTheKeyNamed) {
   EXPECT_NE(error_of({"stack.band_threshold=1"}).find("stack.band_threshold"), std::string::npos);
   EXPECT_NE(error_of({"stack.rates=[0.1, -1]"}).find("stack.rates"), std::string::npos);
   EXPECT_NE(error_of({"stack.initial_age=-1"}).find("stack.initial_age"), std::string::npos);
+  EXPECT_NE(error_of({"stack.rejuvenation=1.5"}).find("stack.rejuvenation"), std::string::npos);
+  EXPECT_NE(error_of({"stack.sweep=sideways"}).find("stack.sweep"), std::string::npos);
+  EXPECT_NE(error_of({"stack.rest_rate=0"}).find("stack.rest_rate"), std::string::npos);
   EXPECT_NE(error_of({"stack.stop_wait=-3"}).find("stack.stop_wait"), std::string::npos);
   EXPECT_NE(error_of({"aging.tau=-1"}).find("aging.tau"), std::string::npos);
   EXPECT_THROW(ls::LayerStack(small_stack(4, 1.0), -1.0, core::RandomStream(1)), core::Error);
