@@ -13,14 +13,15 @@ cpu = subprocess.run(["sh", "-c", "grep -m1 'model name' /proc/cpuinfo | cut -d:
 print("# MD speed: agingshear against LAMMPS (one run each, interleaved)\n")
 print(f"Machine: {cpu}, {platform.machine()}; {nsteps} timed steps, dt 0.01, gdot 0.002, skin 0.5,"
       " V0 = 0 (repulsion + dissipation), packings prepared by `agingshear md prepare` at P = 0.2."
-      " The machine is shared: rates are wall-clock atom-steps per second of one run.\n")
-print("| N | cores | agingshear | aging on | LAMMPS harm/disk | LAMMPS gran/hooke | ours / harm/disk | ours / gran/hooke | aging cost |")
+      " The machine is shared with other work: rates are wall-clock atom-steps per second of one run,"
+      " so compare the columns of a row (run back to back), not rows of different runs.\n")
+print("| N | cores | agingshear | aging on | LAMMPS harm/disk | LAMMPS gran/hooke | ours / harm/disk | ours / gran/hooke | aging on: slower by |")
 print("|---|---|---|---|---|---|---|---|---|")
 for n in ("3000", "30000"):
     for c in ("1", "2"):
         k = lambda e: rate.get((n, c, e), float("nan"))
         o, a, l, g = k("agingshear"), k("agingshear_aging"), k("lammps_harm_disk"), k("lammps_gran_hooke")
-        print(f"| {n} | {c} | {o/1e6:.1f} M | {a/1e6:.1f} M | {l/1e6:.1f} M | {g/1e6:.1f} M | {o/l:.2f} | {o/g:.2f} | {100*(o/a-1):+.0f} % |")
+        print(f"| {n} | {c} | {o/1e6:.1f} M | {a/1e6:.1f} M | {l/1e6:.1f} M | {g/1e6:.1f} M | {o/l:.2f} | {o/g:.2f} | {100*(1-a/o):.0f} % |")
 print()
 for n in ("3000", "30000"):
     o1, o2 = rate.get((n, "1", "agingshear")), rate.get((n, "2", "agingshear"))

@@ -493,7 +493,9 @@ void Engine::compute_forces_and_kick(bool kick) {
   const double half = 0.5 * params_.dt;
   const double rate = box_.rate, hly = 0.5 * box_.ly;
   const int nt = nthreads_for(n);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+#pragma omp parallel num_threads(nt)
+  {
+#pragma omp for schedule(static)
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     BlockSums& s = sums[b];
@@ -506,8 +508,8 @@ void Engine::compute_forces_and_kick(bool kick) {
       force_range<3>(a, i0, i1, s, buf);
     else
       force_range<2>(a, i0, i1, s, buf);
-  }
-#pragma omp parallel for schedule(static) num_threads(nt)
+  }  // implicit barrier: every pair force is stored before the gather
+#pragma omp for schedule(static)
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     BlockSums& s = sums[b];
@@ -535,6 +537,7 @@ void Engine::compute_forces_and_kick(bool kick) {
     }
     s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
   }
+  }  // omp parallel
   BlockSums t;
   for (const auto& s : sums) {
     t.ixx += s.ixx, t.ixy += s.ixy, t.iyx += s.iyx, t.iyy += s.iyy;
@@ -581,8 +584,12 @@ void Engine::step() {
   double max_move2 = 0.0, max_disp2 = 0.0;
   const LeesEdwardsBox box = box_;
   const int nt = nthreads_for(n);
+  const std::size_t nb = (n + kBlock - 1) / kBlock;
+  // Every per-particle loop runs over the same blocks with the same static schedule, so each
+  // thread keeps working on the same particles (their data stay in its core's cache).
 #pragma omp parallel for schedule(static) num_threads(nt) reduction(max : max_move2, max_disp2)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t b = 0; b < nb; ++b)
+  for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
     double vx = p_.vx[i] + half * p_.fx[i];
     double vy = p_.vy[i] + half * p_.fy[i];
     const double mx = vx * dt, my = vy * dt;
