@@ -26,7 +26,7 @@ mkdir -p "$work" "$res"
 agingshear=$build/agingshear
 [[ -x $agingshear ]] || { echo "build agingshear first (cmake --build $build)"; exit 2; }
 bench=$build/bench/md/md_bench
-if [[ ! -x $bench ]]; then  # not configured with AGINGSHEAR_BENCHMARKS: compile it here
+if [[ ! -x $bench ]]; then  # not configured with AGINGSHEAR_BENCHMARKS: compile it here, afresh
   bench=$work/md_bench
   g++ -O3 -std=c++20 -fopenmp -I"$root" "$root/bench/md/md_bench.cpp" -o "$bench" \
     "$build/md/libmd.a" "$build/aging/libaging.a" "$build/core/libcore.a" -ltomlplusplus

@@ -97,9 +97,6 @@ void Engine::set_params(const Params& p) {
 }
 
 void Engine::refresh() {
-  double rmax = 0.0;
-  for (double r : p_.radius) rmax = std::max(rmax, r);
-  (void)rmax;
   build_list(true);
   compute_forces_and_kick(false);
 }
@@ -130,10 +127,10 @@ void Engine::build_list(bool sort) {
     return cy * ncx + cx;
   };
 
-  // Old contacts, to carry their ages over: (i, j, age) in current indices.
+  // Old contacts, to carry their clocks over: (i, j, formation time) in current indices.
   struct Old {
     std::int32_t i, j;
-    double age;
+    double age;  // the formation time on the aging clock
   };
   std::vector<Old> old;
   if (!formed_.empty()) {
