@@ -324,9 +324,10 @@ constexpr int kBuf = 512;
 constexpr int kLanes = 4;  // explicit partial sums: the order is fixed by the source, not the ISA
 
 struct EntryBuffer {
-  alignas(64) double dx[kBuf], dy[kBuf], pb[kBuf], touch[kBuf];
-  alignas(64) double t[8][kBuf];  // stress terms per entry: int xx, xy, yy; diss xx, xy, yx, yy;
-                                  // and (d/S)^2 of contacts (1 otherwise), for the overlap check
+  alignas(64) double dx[kBuf], dy[kBuf], pb[kBuf];
+  alignas(64) double t[9][kBuf];  // stress terms per entry: int xx, xy, yy; diss xx, xy, yx, yy;
+                                  // (d/S)^2 of contacts (1 otherwise), for the overlap check;
+                                  // 1 for a contact (their count)
   alignas(64) std::int32_t own[kBuf];
 };
 
@@ -341,7 +342,8 @@ __attribute__((target_clones("avx2", "default")))
 void entry_math(int m, const Geometry g, const std::int32_t* __restrict own, const std::int32_t* __restrict nbr,
                 const double* __restrict x, const double* __restrict y, const double* __restrict vx,
                 const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
-                double* __restrict pfx, double* __restrict pfy, double* __restrict sums) {
+                double* __restrict pfx, double* __restrict pfy, double* __restrict formed, double clock,
+                double* __restrict sums) {
   const double one_m_alpha = 1.0 - g.alpha, one_p_alpha = 1.0 + g.alpha;
   for (int q = 0; q < m; ++q) {
     const std::int32_t i = own[q], j = nbr[q];
@@ -367,7 +369,10 @@ void entry_math(int m, const Geometry g, const std::int32_t* __restrict own, con
     const double u = (one_p_alpha * sij - 2.0 * d) / w;
     const double inblend = (d > g.alpha * sij ? 1.0 : 0.0) * touch;
     B.pb[q] = inblend * (g.blend * (1.0 - u * u) / (w * d));
-    B.dx[q] = dx, B.dy[q] = dy, B.touch[q] = touch;
+    B.dx[q] = dx, B.dy[q] = dy, B.t[8][q] = touch;
+    // contact clock: started when the contact forms, reset (kOpen) when it opens
+    const double f0 = formed[q];
+    formed[q] = touch != 0.0 ? (f0 == kOpen ? clock : f0) : kOpen;
     const double fxc = fr * dx, fyc = fr * dy;
     pfx[q] = fxc + fxd;
     pfy[q] = fyc + fyd;
@@ -384,7 +389,7 @@ void entry_math(int m, const Geometry g, const std::int32_t* __restrict own, con
   }
   for (int l = 0; l < kLanes; ++l) sums[7] = mn[l] < sums[7] ? mn[l] : sums[7];
   // stress sums in kLanes explicit partial sums (same order whatever the vector width)
-  for (int c = 0; c < 7; ++c) {
+  for (int c : {0, 1, 2, 3, 4, 5, 6, 8}) {
     double acc[kLanes] = {0.0, 0.0, 0.0, 0.0};
     int q = 0;
     for (; q + kLanes <= m; q += kLanes)
@@ -404,7 +409,7 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
   double* __restrict formed = a.formed;
   double* __restrict pfx = a.pfx;
   double* __restrict pfy = a.pfy;
-  double sums[8] = {0, 0, 0, 0, 0, 0, 0, 1.0};
+  double sums[9] = {0, 0, 0, 0, 0, 0, 0, 1.0, 0};
   double ag[3] = {0, 0, 0};  // aging's share of the interaction stress: xx, xy, yy
   std::int64_t nc = 0;
   std::size_t i = i0;
@@ -418,13 +423,8 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
     }
     const std::size_t iend = i;
     const int m = start[iend] - e0;
-    entry_math(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, sums);
-    // contact clocks: formed or opened (rare: the branch predicts well)
-    for (int q = 0; q < m; ++q) {
-      const bool touch = B.touch[q] != 0.0;
-      nc += touch;
-      if (touch != (formed[e0 + q] != kOpen)) formed[e0 + q] = touch ? clock : kOpen;
-    }
+    entry_math(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
+               clock, sums);
     // the aging attraction G(tau) V_ag' in its blend zone, for the few entries inside it
     if constexpr (kAging > 0) {
       for (int q = 0; q < m; ++q) {
@@ -463,7 +463,7 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
   }
   s.ixx += sums[0] + ag[0], s.ixy += sums[1] + ag[1], s.iyx += sums[1] + ag[1], s.iyy += sums[2] + ag[2];
   s.dxx += sums[3], s.dxy += sums[4], s.dyx += sums[5], s.dyy += sums[6];
-  s.contacts += nc;
+  s.contacts += nc + static_cast<std::int64_t>(sums[8]);
   s.min_ratio2 = sums[7];
 }
 
