@@ -4,6 +4,7 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -53,6 +54,42 @@ struct CvodeCallbacks {
     }
   }
 
+  // The custom linear solver (Options::linear_solver), matrix-embedded. SUNDIALS 6 never calls
+  // lsetup for such a solver, so solve runs the caller's setup itself whenever gamma changed
+  // (or after a reinit), at CVODE's current time and state.
+  static SUNLinearSolver_Type ls_type(SUNLinearSolver) { return SUNLINEARSOLVER_MATRIX_EMBEDDED; }
+
+  static int ls_setup(SUNLinearSolver ls, SUNMatrix) {
+    self(ls->content)->lin_stale_ = true;
+    return 0;
+  }
+
+  static int ls_solve(SUNLinearSolver ls, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    auto* s = self(ls->content);
+    try {
+      double gamma = 0.0;
+      if (CVodeGetCurrentGamma(s->mem_, &gamma) < 0) return -1;
+      if (s->lin_stale_ || gamma != s->lin_gamma_) {
+        double t = 0.0;
+        N_Vector y = nullptr;
+        if (CVodeGetCurrentTime(s->mem_, &t) < 0 || CVodeGetCurrentState(s->mem_, &y) < 0 || !y) return -1;
+        try {
+          s->lin_.setup(t, N_VGetArrayPointer(y), gamma);
+        } catch (const core::Error&) {
+          s->lin_stale_ = true;
+          return 1;  // singular: recoverable, CVODE retries with a smaller step
+        }
+        s->lin_gamma_ = gamma;
+        s->lin_stale_ = false;
+      }
+      const int r = s->lin_.solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
+      return r > 0 ? r : 0;
+    } catch (...) {
+      s->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+
   static void error_handler(int code, const char* module, const char* function, char* msg, void* user) {
     auto* s = self(user);
     char buf[64];
@@ -72,8 +109,13 @@ void CvodeIntegrator::check(int flag, const char* function) const {
 }
 
 CvodeIntegrator::CvodeIntegrator(int n, int n_roots, Rhs rhs, Roots roots, Jacobian jac, const Options& opt)
-    : n_(n), m_(n_roots), rhs_(std::move(rhs)), roots_(std::move(roots)), jac_(std::move(jac)) {
+    : n_(n), m_(n_roots), rhs_(std::move(rhs)), roots_(std::move(roots)), jac_(std::move(jac)),
+      lin_(opt.linear_solver) {
   if (n <= 0) throw core::Error("CvodeIntegrator: dimension must be > 0");
+  if (bool(lin_.setup) != bool(lin_.solve))
+    throw core::Error("CvodeIntegrator: linear_solver needs both setup and solve (or neither)");
+  if (lin_.solve && jac_)
+    throw core::Error("CvodeIntegrator: a custom linear_solver replaces the dense Jacobian: pass no Jacobian");
   if (opt.atol.size() != 1 && opt.atol.size() != std::size_t(n))
     throw core::Error("CvodeIntegrator: atol must have 1 or n entries");
   SUNContext ctx = nullptr;
@@ -97,13 +139,24 @@ CvodeIntegrator::CvodeIntegrator(int n, int n_roots, Rhs rhs, Roots roots, Jacob
     std::memcpy(N_VGetArrayPointer(a), opt.atol.data(), sizeof(double) * std::size_t(n));
     check(CVodeSVtolerances(mem_, opt.rtol, a), "CVodeSVtolerances");
   }
-  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-  if (!A) throw core::Error("CVODE: SUNDenseMatrix failed");
-  A_ = A;
-  SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
-  if (!LS) throw core::Error("CVODE: SUNLinSol_Dense failed");
-  LS_ = LS;
-  check(CVodeSetLinearSolver(mem_, LS, A), "CVodeSetLinearSolver");
+  if (lin_.solve) {
+    SUNLinearSolver LS = SUNLinSolNewEmpty(ctx);
+    if (!LS) throw core::Error("CVODE: SUNLinSolNewEmpty failed");
+    LS_ = LS;
+    LS->content = this;
+    LS->ops->gettype = &CvodeCallbacks::ls_type;
+    LS->ops->setup = &CvodeCallbacks::ls_setup;
+    LS->ops->solve = &CvodeCallbacks::ls_solve;
+    check(CVodeSetLinearSolver(mem_, LS, nullptr), "CVodeSetLinearSolver");
+  } else {
+    SUNMatrix A = SUNDenseMatrix(n, n, ctx);
+    if (!A) throw core::Error("CVODE: SUNDenseMatrix failed");
+    A_ = A;
+    SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
+    if (!LS) throw core::Error("CVODE: SUNLinSol_Dense failed");
+    LS_ = LS;
+    check(CVodeSetLinearSolver(mem_, LS, A), "CVodeSetLinearSolver");
+  }
   if (jac_) {
     jac_buf_.assign(std::size_t(n) * std::size_t(n), 0.0);
     check(CVodeSetJacFn(mem_, &CvodeCallbacks::jac), "CVodeSetJacFn");
@@ -126,7 +179,15 @@ CvodeIntegrator::CvodeIntegrator(int n, int n_roots, Rhs rhs, Roots roots, Jacob
 
 CvodeIntegrator::~CvodeIntegrator() {
   if (mem_) CVodeFree(&mem_);
-  if (LS_) SUNLinSolFree(static_cast<SUNLinearSolver>(LS_));
+  if (LS_) {
+    auto* ls = static_cast<SUNLinearSolver>(LS_);
+    if (lin_.solve) {
+      ls->content = nullptr;  // this object, not SUNDIALS', owns nothing there
+      SUNLinSolFreeEmpty(ls);
+    } else {
+      SUNLinSolFree(ls);
+    }
+  }
   if (A_) SUNMatDestroy(static_cast<SUNMatrix>(A_));
   if (atol_) N_VDestroy(static_cast<N_Vector>(atol_));
   if (y_) N_VDestroy(static_cast<N_Vector>(y_));
@@ -145,6 +206,7 @@ void CvodeIntegrator::reinit(double t0, const double* y0) {
   check(CVodeGetNumRhsEvals(mem_, &v), "CVodeGetNumRhsEvals");
   rhs_acc_ += v;
   t_ = t0;
+  lin_stale_ = true;
   check(CVodeReInit(mem_, t0, y), "CVodeReInit");
 }
 

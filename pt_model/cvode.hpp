@@ -1,7 +1,8 @@
 // pt_model/cvode.hpp -- a generic RAII wrapper of SUNDIALS CVODE for y' = f(t, y) with roots.
 //
 // Solves an N-dimensional system dy/dt = f(t, y) with BDF (stiff) or Adams, a dense direct
-// linear solver with a user Jacobian (or CVODE's difference quotients), and M root functions
+// linear solver with a user Jacobian (or CVODE's difference quotients) or a caller-supplied
+// structured linear solver (Options::linear_solver, e.g. O(N) for tier 2), and M root functions
 // g_i(t, y) located to rounding by CVODE's root finder. advance() stops at tout or at the first
 // root; the caller handles the event (for the PT model: enter the next well) and calls reinit()
 // so the integrator restarts from the discontinuity instead of stepping over it.
@@ -27,6 +28,23 @@ class CvodeIntegrator {
   //! J_ij = d f_i / d y_j, written column-major: jac[i + n * j]. Optional.
   using Jacobian = std::function<void(double t, const double* y, double* jac)>;
 
+  //! A caller-supplied solver of CVODE's Newton systems (I - gamma J) x = b, in place of the
+  //! dense LU (the Jacobian callback must then be empty). Plugged in as a matrix-embedded
+  //! SUNLinearSolver: no N x N matrix is formed. CVODE never asks a matrix-embedded solver for
+  //! a setup, so the wrapper does:
+  //!   setup(t, y, gamma)  is called before a solve whenever CVODE's gamma differs from the last
+  //!                       setup's, and at the first solve after construction or reinit(), with
+  //!                       CVODE's current t and state: linearise there and factorise
+  //!                       I - gamma J (J may be approximate: CVODE's Newton iteration corrects);
+  //!   solve(b, x)         x = (I - gamma J)^{-1} b with the last setup. Return 0 on success,
+  //!                       > 0 for a recoverable failure (CVODE retries with a smaller step).
+  //! setup may throw core::Error for a singular matrix (treated as recoverable); any other
+  //! exception from either is carried across CVODE and rethrown by advance().
+  struct LinearSolver {
+    std::function<void(double t, const double* y, double gamma)> setup;
+    std::function<int(const double* b, double* x)> solve;
+  };
+
   struct Options {
     bool bdf = true;               //!< BDF (stiff) or Adams-Moulton
     double rtol = 1e-8;            //!< relative tolerance
@@ -34,6 +52,7 @@ class CvodeIntegrator {
     long max_steps = 1000000;      //!< steps allowed per advance() call
     double max_step = 0.0;         //!< largest step (0: no limit)
     std::vector<int> root_direction;  //!< per root: +1 rising only, -1 falling only, 0 both
+    LinearSolver linear_solver;    //!< custom Newton solver (both callables set) or dense LU (both empty)
   };
 
   enum class Stop { reached, root };
@@ -65,6 +84,9 @@ class CvodeIntegrator {
   Rhs rhs_;
   Roots roots_;
   Jacobian jac_;
+  LinearSolver lin_;
+  double lin_gamma_ = 0.0;   // gamma of the last custom setup
+  bool lin_stale_ = true;    // custom setup needed before the next solve
   void* ctx_ = nullptr;   // SUNContext
   void* y_ = nullptr;     // N_Vector
   void* atol_ = nullptr;  // N_Vector
