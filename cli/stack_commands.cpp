@@ -157,8 +157,8 @@ void run_stop(const RunOptions& opt) {
   });
   for (const auto& r : res) {
     const std::string tag = r.frozen ? "frozen" : "aging";
-    core::CsvWriter tr(out / ("stop_trace_" + tag + ".csv"), {"t", "sigma", "max_rate"});
-    for (std::size_t k = 0; k < r.t.size(); ++k) tr.row({r.t[k], r.sigma[k], r.max_rate[k]});
+    core::CsvWriter tr(out / ("stop_trace_" + tag + ".csv"), {"t", "sigma", "max_rate", "margin"});
+    for (std::size_t k = 0; k < r.t.size(); ++k) tr.row({r.t[k], r.sigma[k], r.max_rate[k], r.margin[k]});
     tr.commit();
     write_profile(out / ("stop_profile_" + tag + ".csv"), r.frame_t, r.profile);
     core::CsvWriter ev(out / ("aftershocks_" + tag + ".csv"),

@@ -6,32 +6,20 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <set>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
 #include "core/threads.hpp"
+#include "core/validate.hpp"
 #include "pt_model/drivers.hpp"
 
 namespace layer_stack {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-void require(bool ok, const std::string& key, double v, const std::string& what) {
-  if (!ok) throw core::Error(key + " = " + num(v) + " is out of range: " + what);
-}
-
-double cpu_now() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
+using core::require;
 
 // Largest monotone descent of a sampled signal.
 double largest_drop(const std::vector<double>& s) {
@@ -110,7 +98,7 @@ RunResult run_stack(const StackParams& sp, const SolverParams& solver, const Run
 }
 
 RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
-  const double c0 = cpu_now();
+  const double c0 = core::thread_cpu_seconds();
   auto* integ = &integ_ref;
   LayerStack& model = integ->model();
   const auto stats0 = integ->stats();
@@ -178,7 +166,7 @@ RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
   res.stats.steps -= stats0.steps;
   res.stats.rhs_evals -= stats0.rhs_evals;
   res.stats.restarts -= stats0.restarts;
-  res.cpu_seconds = cpu_now() - c0;
+  res.cpu_seconds = core::thread_cpu_seconds() - c0;
   return res;
 }
 
@@ -269,11 +257,28 @@ FlowCurveResult flow_curve(const StackParams& sp, const SolverParams& solver, co
   const double lo = *std::min_element(sweep.rates.begin(), sweep.rates.end());
   const double hi = *std::max_element(sweep.rates.begin(), sweep.rates.end());
   double mr = 0.0, ms = 0.0;
-  res.single = single_interface_curve(sp, pt::log_range(lo / 3, hi * 3, sweep.single_rates), sweep.single_strain,
+  res.single = single_interface_curve(sp, core::log_range(lo / 3, hi * 3, sweep.single_rates), sweep.single_strain,
                                       root, &mr, &ms);
   res.single_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w1).count();
   res.lever = lever_rule(res.single, res.points, sp.layers, mr, ms);
   return res;
+}
+
+double static_margin(const LayerStack& model, double t) {
+  // At rest 2 G_i (x_i - c_i) = sigma for every i, and sigma = (k0/N)(U - sum x), so
+  // sigma_eq = (k0/N)(U - sum c) / (1 + (k0/N) sum 1/(2 G_i)). Layer i holds it iff |sigma_eq| < G_i Delta_i.
+  const int n = model.size();
+  double sum_c = 0.0, compliance = 0.0;
+  for (int i = 0; i < n; ++i) {
+    sum_c += model.layer(i).well().centre();
+    compliance += 1.0 / (2.0 * model.g(i, t));
+  }
+  const double kn = model.k0() / double(n);
+  const double s_eq = kn * (model.drive(t) - sum_c) / (1.0 + kn * compliance);
+  double m = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i)
+    m = std::min(m, model.g(i, t) * model.layer(i).well().width() / std::max(std::abs(s_eq), 1e-300));
+  return m;
 }
 
 StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, const StopParams& p,
@@ -320,11 +325,15 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
     double vmax = 0.0;
     for (double vi : v) vmax = std::max(vmax, std::abs(vi));
     res.max_rate.push_back(vmax);
+    res.margin.push_back(static_margin(model, tk));
     if (core::stop_requested()) throw core::Error("stack stop: interrupted");
   }
   // group the crossings into events (gaps > event_gap). An event is an aftershock when the
-  // stack was at rest (every slip rate < rest_rate at every sample) for the event_gap before it;
-  // the others are the run-out of the slip under way at the stop (the relaxation).
+  // stack was at rest for the event_gap before it: at every sample there, every slip rate was
+  // below rest_rate and the stack was statically stable (margin > 1: the equilibrium of the
+  // current wells and depths holds every layer inside its well). From such a state nothing moves
+  // without aging (frozen: G, wells and U fixed); the others are the run-out of the slip under
+  // way at the stop (the relaxation).
   std::vector<SlipEvent> all;
   std::set<int> layers;
   for (std::size_t i = 0; i < hits.size(); ++i) {
@@ -347,7 +356,8 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
   for (const auto& e : all) {
     bool rest = e.t_start > p.event_gap;
     for (std::size_t k = 0; k < res.t.size() && res.t[k] < e.t_start; ++k)
-      if (res.t[k] >= e.t_start - p.event_gap && res.max_rate[k] >= p.rest_rate) rest = false;
+      if (res.t[k] >= e.t_start - p.event_gap && (res.max_rate[k] >= p.rest_rate || !(res.margin[k] > 1.0)))
+        rest = false;
     if (rest) {
       res.events.push_back(e);
     } else {
@@ -392,7 +402,7 @@ FlowCurveParams flowcurve_from_config(const core::Config& cfg) {
     require(lo > 0 && std::isfinite(lo), "stack.rate_min", lo, "must be > 0");
     require(hi >= lo && std::isfinite(hi), "stack.rate_max", hi, "must be >= stack.rate_min");
     require(n >= 1 && n <= 10000, "stack.rate_points", double(n), "must be in [1, 1e4]");
-    f.rates = pt::log_range(lo, hi, n);
+    f.rates = core::log_range(lo, hi, n);
   }
   f.single_rates = int(std::clamp<std::int64_t>(cfg.get_int("stack.single_rates"), -1, 100000));
   f.single_strain = cfg.get_double("stack.single_strain");

@@ -147,10 +147,16 @@ struct StopResult {
   std::vector<double> frame_t;
   std::vector<std::vector<double>> profile;   //!< slip rates per frame over the wait
   std::vector<double> max_rate;               //!< largest |dx_i/dt| at each sample
+  std::vector<double> margin;                 //!< static_margin at each sample
   SlipEvent relaxation;                       //!< the slips that run out the drive's motion (crossings, last time)
   std::vector<SlipEvent> events;              //!< aftershocks: slips that start from rest
   Band band_at_stop;                          //!< band of the last fifth of the drive
 };
+
+//! Static stability of the stack at t with its current wells and depths: the equilibrium stress
+//! sigma_eq = (k0/N)(U - sum c_i) / (1 + (k0/N) sum 1/(2 G_i)) and min_i G_i Delta_i / |sigma_eq|.
+//! Above 1 every layer holds sigma_eq inside its well; aging changes G and can bring it below 1.
+double static_margin(const LayerStack& model, double t);
 
 //! Drives at p.rate to strain p.drive_strain, stops the drive (gdot = 0, U held) and waits
 //! p.wait with aging on (freeze = false) or with every clock stopped at the stop (freeze = true).

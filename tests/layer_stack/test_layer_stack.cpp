@@ -329,6 +329,33 @@ TEST(StopProtocol, FrozenAgingGivesNoAftershocks) {
   // held, the stress rises after the relaxation (the loading that can trigger aftershocks)
   const double s_min = *std::min_element(aging.sigma.begin(), aging.sigma.end());
   EXPECT_GT(aging.sigma.back() - s_min, 1e-3);
+  // the static margin: frozen, constant once at rest; aging after the relaxation: it rises here
+  ASSERT_EQ(frozen.margin.size(), frozen.sigma.size());
+  EXPECT_GT(frozen.margin.back(), 1.0);
+  EXPECT_NEAR(frozen.margin.back(), frozen.margin[frozen.margin.size() / 2], 1e-9 * frozen.margin.back());
+}
+
+TEST(StopProtocol, StaticMarginIsTheEquilibriumStrengthRatioAtRest) {
+  // held drive, frozen clocks: the stack settles; then 2 G_i (x_i - c_i) = sigma for every layer
+  // and static_margin = min_i G_i Delta_i / |sigma| computed from the state itself
+  auto sp = small_stack(8, 1.0);
+  ls::LayerStack model(sp, 0.3, core::RandomStream(3));
+  auto integ = ls::make_integrator(model, ls::SolverParams{});
+  integ->advance_to(40.0);
+  model.set_rate(40.0, 0.0);
+  model.freeze_aging(40.0);
+  integ->restart();
+  integ->advance_to(400.0);
+  const auto& x = integ->x();
+  const double sig = model.sigma(400.0, x.data());
+  double direct = 1e300;
+  for (int i = 0; i < model.size(); ++i) {
+    const auto& w = model.layer(i).well();
+    EXPECT_NEAR(2.0 * model.g(i, 400.0) * (x[std::size_t(i)] - w.centre()), sig, 1e-6);
+    direct = std::min(direct, model.g(i, 400.0) * w.width() / std::abs(sig));
+  }
+  EXPECT_NEAR(ls::static_margin(model, 400.0), direct, 1e-6 * direct);
+  EXPECT_GT(direct, 1.0);
 }
 
 TEST(Params, BadValuesAreRejectedWithTheKeyNamed) {
