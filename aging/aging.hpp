@@ -27,6 +27,7 @@
 // the aftershock protocol.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -52,6 +53,14 @@ struct ExpSaturation {
 struct Logarithmic {
   double tau0 = 30.0;
   double g0 = 0.0;
+
+  //! Fast G for inner loops: g0 + (log(tau0 + s) - log_tau0), log_tau0 = log(tau0) hoisted by
+  //! the caller. One log instead of log1p (about half the cost). Accuracy: absolute error a few
+  //! ulp of log(tau0 + s) (~4e-15 at s = 1e8), against aging::value's log1p form; the relative
+  //! error grows for s << tau0 (cancellation), the absolute one does not. Tested to 1e-14
+  //! absolute for s in [0, 1e8] (tests/aging). Used by the MD force pass.
+  double value_fast(double s, double log_tau0) const { return g0 + (std::log(tau0 + s) - log_tau0); }
+  double value_fast(double s) const { return value_fast(s, std::log(tau0)); }
 };
 
 //! G(s) = g0 + log((1 + s/tau0)/(1 + s/tau1)); G(0) = g0, G(inf) = g0 + log(tau1/tau0).

@@ -292,7 +292,7 @@ struct BlockSums {
   double ixx = 0, ixy = 0, iyx = 0, iyy = 0;  // interaction: sum f_a d_b (full list: twice)
   double dxx = 0, dxy = 0, dyx = 0, dyy = 0;  // dissipative
   double kxx = 0, kxy = 0, kyy = 0, ke = 0;   // kinetic (second half kick)
-  double min_ratio2 = 1.0;  // smallest (d/S)^2 of the contacts
+  double min_ratio2 = 1.0;  // 0 if a contact has d < md.min_distance_ratio S, else 1
   std::int64_t contacts = 0;  // full list: twice
   char pad[64];
 };
@@ -307,9 +307,9 @@ struct ForceArgs {
   double c, drag, v0, alpha, clock;
   const aging::Aging* aging;
   double g_const;  // G when the law is constant
-  double tau0, g0; // the logarithmic law, inlined as g0 + log(tau0 + s) - log(tau0): equal to
-                   // aging::value's g0 + log1p(s/tau0) to ~1e-15 absolute, and twice as fast
+  aging::Logarithmic log_law;  // the logarithmic law, by its fast path (aging::Logarithmic::value_fast)
   double log_tau0;
+  double lim2;  // (md.min_distance_ratio)^2: contacts below it are flagged
 };
 
 // The force pass works on batches of particles whose list entries (contiguous in the CSR list)
@@ -334,17 +334,21 @@ struct EntryBuffer {
 struct Geometry {
   double lx, ly, hlx, hly, off, jump, c;
   double alpha, blend;  // aging blend: pb = blend (1 - u^2) / (w d) inside alpha S < d < S, blend = 1.5 V0
+  double lim2;          // (md.min_distance_ratio)^2
 };
 
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void entry_math(int m, const Geometry g, const std::int32_t* __restrict own, const std::int32_t* __restrict nbr,
-                const double* __restrict x, const double* __restrict y, const double* __restrict vx,
-                const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
-                double* __restrict pfx, double* __restrict pfy, double* __restrict formed, double clock,
-                double* __restrict sums) {
+// kAttract: compute the aging blend factor pb (skipped when the attraction is off: it costs two
+// divisions per entry). The overlap check needs no division either: t[7] is 0 for a contact
+// with d < lim S (lim = md.min_distance_ratio), else 1; the exact ratio is computed only then.
+template <bool kAttract>
+inline __attribute__((always_inline)) void entry_math_body(
+    int m, const Geometry& g, const std::int32_t* __restrict own, const std::int32_t* __restrict nbr,
+    const double* __restrict x, const double* __restrict y, const double* __restrict vx,
+    const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
+    double* __restrict pfx, double* __restrict pfy, double* __restrict formed, double clock,
+    double* __restrict sums) {
   const double one_m_alpha = 1.0 - g.alpha, one_p_alpha = 1.0 + g.alpha;
+  const double lim2 = g.lim2;
   for (int q = 0; q < m; ++q) {
     const std::int32_t i = own[q], j = nbr[q];
     double dx = x[j] - x[i], dy = y[j] - y[i];
@@ -365,10 +369,12 @@ void entry_math(int m, const Geometry g, const std::int32_t* __restrict own, con
     const double cm = touch * g.c;                    // ContactDashpot
     const double fxd = cm * (vx[j] + jv - vx[i]), fyd = cm * (vy[j] - vy[i]);
     // AgingWell blend zone factor (to be multiplied by G): V_ag'(d)/d
-    const double w = one_m_alpha * sij;
-    const double u = (one_p_alpha * sij - 2.0 * d) / w;
-    const double inblend = (d > g.alpha * sij ? 1.0 : 0.0) * touch;
-    B.pb[q] = inblend * (g.blend * (1.0 - u * u) / (w * d));
+    if constexpr (kAttract) {
+      const double w = one_m_alpha * sij;
+      const double u = (one_p_alpha * sij - 2.0 * d) / w;
+      const double inblend = (d > g.alpha * sij ? 1.0 : 0.0) * touch;
+      B.pb[q] = inblend * (g.blend * (1.0 - u * u) / (w * d));
+    }
     B.dx[q] = dx, B.dy[q] = dy, B.t[8][q] = touch;
     // contact clock: started when the contact forms, reset (kOpen) when it opens
     const double f0 = formed[q];
@@ -378,7 +384,7 @@ void entry_math(int m, const Geometry g, const std::int32_t* __restrict own, con
     pfy[q] = fyc + fyd;
     B.t[0][q] = fxc * dx, B.t[1][q] = fxc * dy, B.t[2][q] = fyc * dy;
     B.t[3][q] = fxd * dx, B.t[4][q] = fxd * dy, B.t[5][q] = fyd * dx, B.t[6][q] = fyd * dy;
-    B.t[7][q] = touch * (r2 / (sij * sij)) + (1.0 - touch);
+    B.t[7][q] = r2 < lim2 * (sij * sij) ? 0.0 : 1.0;  // lim < 1: only contacts can be flagged
   }
   double mn[kLanes] = {1.0, 1.0, 1.0, 1.0};
   {
@@ -399,10 +405,33 @@ void entry_math(int m, const Geometry g, const std::int32_t* __restrict own, con
   }
 }
 
+#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GNUC__) && !defined(__clang__)
+#define MD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define MD_CLONES
+#endif
+MD_CLONES void entry_math_attract(int m, const Geometry& g, const std::int32_t* __restrict own,
+                                  const std::int32_t* __restrict nbr, const double* __restrict x,
+                                  const double* __restrict y, const double* __restrict vx,
+                                  const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
+                                  double* __restrict pfx, double* __restrict pfy, double* __restrict formed,
+                                  double clock, double* __restrict sums) {
+  entry_math_body<true>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
+}
+MD_CLONES void entry_math_plain(int m, const Geometry& g, const std::int32_t* __restrict own,
+                                const std::int32_t* __restrict nbr, const double* __restrict x,
+                                const double* __restrict y, const double* __restrict vx,
+                                const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
+                                double* __restrict pfx, double* __restrict pfy, double* __restrict formed,
+                                double clock, double* __restrict sums) {
+  entry_math_body<false>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
+}
+#undef MD_CLONES
+
 template <int kAging>  // 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
 void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
   const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
-                     a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0};
+                     a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2};
   const double hly = geo.hly, rate = a.box.rate;
   const double clock = a.clock;
   const std::int32_t* __restrict start = a.start;
@@ -423,7 +452,7 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
     }
     const std::size_t iend = i;
     const int m = start[iend] - e0;
-    entry_math(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
+    (kAging > 0 ? entry_math_attract : entry_math_plain)(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
                clock, sums);
     // the aging attraction G(tau) V_ag' in its blend zone, for the few entries inside it
     if constexpr (kAging > 0) {
@@ -435,7 +464,7 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
         } else {
           const double age = clock - formed[e0 + q];
           if constexpr (kAging == 3)
-            g = a.g0 + (std::log(a.tau0 + age) - a.log_tau0);
+            g = a.log_law.value_fast(age, a.log_tau0);
           else
             g = a.aging->value(age);
         }
@@ -476,7 +505,8 @@ void Engine::compute_forces_and_kick(bool kick) {
   ForceArgs a{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
               p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
               pfx_.data(),  pfy_.data(),      box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
-              aging_clock_, &aging_,          0.0,          1.0,          0.0,          0.0};
+              aging_clock_, &aging_,          0.0,          aging::Logarithmic{},         0.0,
+              params_.min_distance_ratio * params_.min_distance_ratio};
   int mode = 2;
   if (params_.v0 == 0.0) {
     mode = 0;
@@ -484,7 +514,7 @@ void Engine::compute_forces_and_kick(bool kick) {
     a.g_const = aging_.value(0.0);
     mode = a.g_const == 0.0 ? 0 : 1;
   } else if (const auto* l = std::get_if<aging::Logarithmic>(&aging_.law)) {
-    a.tau0 = l->tau0, a.g0 = l->g0, a.log_tau0 = std::log(l->tau0);
+    a.log_law = *l, a.log_tau0 = std::log(l->tau0);
     mode = 3;
   }
   const double half = 0.5 * params_.dt;
@@ -550,7 +580,8 @@ void Engine::compute_forces_and_kick(bool kick) {
   obs_.kinetic = {-inv_a * t.kxx, -inv_a * t.kxy, -inv_a * t.kxy, -inv_a * t.kyy};
   obs_.kinetic_energy = t.ke;
   obs_.contacts = t.contacts;
-  obs_.min_distance_ratio = std::sqrt(t.min_ratio2);
+  // a flagged contact (d < lim S): the exact smallest ratio (rare: the step is about to fail)
+  obs_.min_distance_ratio = t.min_ratio2 < 1.0 ? smallest_distance_ratio() : 1.0;
 }
 
 // ---------------------------------------------------------------------------------------------

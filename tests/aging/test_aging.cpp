@@ -226,4 +226,18 @@ TEST(AgingConfig, BadValuesNameTheKeyAndRange) {
   }
 }
 
+TEST(Aging, LogarithmicFastPathMatchesValue) {
+  for (const aging::Logarithmic l : {aging::Logarithmic{30.0, 0.0}, aging::Logarithmic{2.0, 1.0},
+                                     aging::Logarithmic{1e-3, 0.5}, aging::Logarithmic{1e4, 0.0}}) {
+    const aging::Law law = l;
+    const double lt = std::log(l.tau0);
+    for (double s = 0.0; s <= 1e8; s = s < 1e-6 ? s + 1e-7 : s * 1.37) {
+      EXPECT_NEAR(l.value_fast(s), aging::value(law, s), 1e-14) << "tau0 " << l.tau0 << " s " << s;
+      EXPECT_EQ(l.value_fast(s), l.value_fast(s, lt));
+    }
+    EXPECT_NEAR(l.value_fast(1e8), aging::value(law, 1e8), 1e-14);
+    EXPECT_EQ(l.value_fast(0.0), l.g0);
+  }
+}
+
 }  // namespace
