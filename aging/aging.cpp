@@ -2,10 +2,10 @@
 #include "aging/aging.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/validate.hpp"
 
 namespace aging {
 namespace {
@@ -122,16 +122,8 @@ std::string kind_name(const Law& law) {
 std::string_view kind_names() { return "none, exp_saturation, log, bounded_log, power"; }
 
 namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 void require(bool ok, std::string_view prefix, const char* field, double v, const char* range) {
-  if (!ok)
-    throw core::Error(std::string(prefix) + field + " = " + num(v) + " is out of range: must be " +
-                      range);
+  core::require(ok, std::string(prefix) + field, v, std::string("must be ") + range);
 }
 }  // namespace
 

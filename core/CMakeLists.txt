@@ -7,7 +7,8 @@ add_library(core
   src/plot.cpp
   src/rng.cpp
   src/signals.cpp
-  src/threads.cpp)
+  src/threads.cpp
+  src/validate.cpp)
 target_include_directories(core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(core
   PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json

@@ -7,14 +7,9 @@
 
 #include "core/error.hpp"
 #include "core/threads.hpp"
+#include "core/validate.hpp"
 
 namespace pt {
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
 
 namespace {
 
@@ -43,7 +38,7 @@ struct SteadyObserver : Observer {
 SteadyState steady_state(const ModelParams& model, const SolverParams& solver, double rate,
                          std::int64_t transient_wells, std::int64_t wells, std::int64_t blocks,
                          const core::RandomStream& landscape, std::shared_ptr<AgingPropagator> table) {
-  const double c0 = thread_cpu_seconds();
+  const double c0 = core::thread_cpu_seconds();
   SteadyState st;
   blocks = std::min(blocks, wells);
   st.block_time.assign(std::size_t(blocks), 0.0);
@@ -59,7 +54,7 @@ SteadyState steady_state(const ModelParams& model, const SolverParams& solver, d
   lim.wells = transient_wells + wells;
   s->run(m, lim, obs);
   st.steps = s->stats().steps;
-  st.cpu_seconds = thread_cpu_seconds() - c0;
+  st.cpu_seconds = core::thread_cpu_seconds() - c0;
   return st;
 }
 

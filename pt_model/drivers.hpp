@@ -103,7 +103,4 @@ struct WindowAverage : Observer {
 std::vector<Sample> trace(const ModelParams& model, const SolverParams& solver, double rate, const TraceParams& p,
                           const core::RandomStream& landscape);
 
-//! CPU time of the calling thread, seconds.
-double thread_cpu_seconds();
-
 }  // namespace pt

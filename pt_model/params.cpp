@@ -6,21 +6,10 @@
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/validate.hpp"
 
 namespace pt {
-namespace {
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-void require(bool ok, const std::string& key, double v, const std::string& what) {
-  if (!ok) throw core::Error(key + " = " + num(v) + " is out of range: " + what);
-}
-
-}  // namespace
+using core::require;
 
 std::string to_string(LandscapeKind k) { return k == LandscapeKind::parabolic ? "parabolic" : "cosine"; }
 
@@ -36,22 +25,21 @@ std::string to_string(SolverKind k) {
 }
 
 SolverKind parse_solver(const std::string& name, const std::string& key) {
-  for (auto k : {SolverKind::exact, SolverKind::cvode, SolverKind::gsl, SolverKind::rk4, SolverKind::euler})
-    if (name == to_string(k)) return k;
-  throw core::Error(key + " = \"" + name + "\" is unknown: must be exact, cvode, gsl, rk4 or euler");
+  constexpr SolverKind kinds[] = {SolverKind::exact, SolverKind::cvode, SolverKind::gsl,
+                                  SolverKind::rk4, SolverKind::euler};
+  return kinds[core::choice(key, name, {"exact", "cvode", "gsl", "rk4", "euler"})];
 }
 
 LandscapeKind parse_landscape(const std::string& name, const std::string& key) {
-  if (name == "parabolic") return LandscapeKind::parabolic;
-  if (name == "cosine") return LandscapeKind::cosine;
-  throw core::Error(key + " = \"" + name + "\" is unknown: must be parabolic or cosine");
+  constexpr LandscapeKind kinds[] = {LandscapeKind::parabolic, LandscapeKind::cosine};
+  return kinds[core::choice(key, name, {"parabolic", "cosine"})];
 }
 
 void LandscapeParams::validate(const std::string& p) const {
   require(delta_min > 0 && std::isfinite(delta_min), p + "delta_min", delta_min, "must be > 0");
   require(std::isfinite(delta_max), p + "delta_max", delta_max, "must be finite");
   if (delta_min > delta_max)
-    throw core::Error(p + "delta_min = " + num(delta_min) + " > " + p + "delta_max = " + num(delta_max) +
+    throw core::Error(p + "delta_min = " + core::format_number(delta_min) + " > " + p + "delta_max = " + core::format_number(delta_max) +
                       ": the well widths are drawn from [delta_min, delta_max]");
 }
 
@@ -88,14 +76,6 @@ void TraceParams::validate(const std::string& p) const {
   require(strain > 0, p + "trace_strain", strain, "must be > 0");
   require(transient_strain >= 0, p + "trace_transient_strain", transient_strain, "must be >= 0");
   require(samples >= 2 && samples <= 10000000, p + "trace_samples", double(samples), "must be in [2, 1e7]");
-}
-
-std::vector<double> log_range(double lo, double hi, std::int64_t n) {
-  std::vector<double> r;
-  if (n == 1) return {lo};
-  for (std::int64_t i = 0; i < n; ++i)
-    r.push_back(lo * std::pow(hi / lo, double(i) / double(n - 1)));
-  return r;
 }
 
 std::string default_toml() {
@@ -163,7 +143,7 @@ FlowCurveParams flowcurve_from_config(const core::Config& cfg) {
     require(lo > 0 && std::isfinite(lo), "pt.rate_min", lo, "must be > 0");
     require(hi >= lo && std::isfinite(hi), "pt.rate_max", hi, "must be >= pt.rate_min");
     require(n >= 1 && n <= 100000, "pt.rate_points", double(n), "must be in [1, 1e5]");
-    f.rates = log_range(lo, hi, n);
+    f.rates = core::log_range(lo, hi, n);
   }
   f.wells = cfg.get_int("pt.wells");
   f.transient_wells = cfg.get_int("pt.transient_wells");

@@ -86,7 +86,4 @@ SolverParams solver_from_config(const core::Config& cfg);
 FlowCurveParams flowcurve_from_config(const core::Config& cfg);
 TraceParams trace_from_config(const core::Config& cfg);
 
-//! n rates spaced logarithmically from lo to hi (both included).
-std::vector<double> log_range(double lo, double hi, std::int64_t n);
-
 }  // namespace pt
