@@ -4,7 +4,7 @@
 //
 //   cvode        CVODE BDF with root finding on all 2N edges; the Newton systems
 //                (I - gamma J) z = r  <=>  (M - gamma diag(s) + gamma (k0/N) 1 1^T) z = M r
-//                are solved by a matrix-embedded SUNLinearSolver built on PeriodicTridiagonal:
+//                are solved through pt::CvodeIntegrator's custom linear-solver hook with PeriodicTridiagonal:
 //                O(N) per setup and per solve, no N x N matrix anywhere.
 //   cvode_dense  the same through pt::CvodeIntegrator (dense N x N Jacobian and LU): the
 //                reference the structured solver is checked against, O(N^3) per setup.

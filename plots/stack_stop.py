@@ -10,10 +10,13 @@ from common import plt, read_csv, save, usage
 usage(1, "DIR")
 d = sys.argv[1]
 fig, ax = plt.subplots(2, 2, figsize=(12, 7.5))
+axm = ax[1, 0].twinx()
 for tag, color in (("aging", "C0"), ("frozen", "C1")):
     tr = read_csv(os.path.join(d, f"stop_trace_{tag}.csv"))
     ax[0, 0].plot(tr["t"], tr["sigma"], color=color, label=f"aging {'on' if tag == 'aging' else 'frozen at the stop'}")
     ax[1, 0].plot(tr["t"], np.maximum(tr["max_rate"], 1e-12), color=color, lw=0.8)
+    if "margin" in tr:
+        axm.plot(tr["t"], tr["margin"], color=color, lw=1.2, ls="--")
     ev = read_csv(os.path.join(d, f"aftershocks_{tag}.csv"))
     if ev["t_start"]:
         ax[0, 0].plot(ev["t_start"], ev["sigma_start"], "v", color=color, ms=6,
@@ -26,7 +29,9 @@ ax[0, 0].grid(alpha=0.3)
 ax[1, 0].set_xscale("symlog", linthresh=10)
 ax[1, 0].set_yscale("log")
 ax[1, 0].set_xlabel("time since the stop")
-ax[1, 0].set_ylabel("largest slip rate")
+ax[1, 0].set_ylabel("largest slip rate (solid)")
+axm.axhline(1.0, color="k", lw=0.6, ls=":")
+axm.set_ylabel("static margin (dashed)")
 ax[1, 0].grid(alpha=0.3)
 for k, tag in enumerate(("aging", "frozen")):
     p = read_csv(os.path.join(d, f"stop_profile_{tag}.csv"))
