@@ -1,0 +1,35 @@
+#!/bin/bash
+# bench/md/run_interleaved.sh -- before/after/LAMMPS, interleaved, several repetitions (medians).
+# usage: run_interleaved.sh BASE_BENCH NEW_BENCH REPS_3000 REPS_30000 [NSTEPS=20000] [NWARM=1000]
+# Prints CSV: rep,n,cores,engine,atom_steps_per_s (wall). Packings and LAMMPS as run_lammps_bench.sh.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+base=$1 new=$2 r3=$3 r30=$4 nsteps=${5:-20000} nwarm=${6:-1000}
+peers=${AGINGSHEAR_PEERS:-$root/../shared/peers/lammps}
+work=${AGINGSHEAR_BENCH_WORK:-/tmp/agingshear-bench-md}
+lean=$work/lmp_harm_disk
+mpirun=(mpirun --allow-run-as-root --oversubscribe)
+lammps() {
+  local np=$1 data=$2 log=$work/lmp_il.log
+  "${mpirun[@]}" -np "$np" "$lean" -in "$peers/in.shear" -var data "$data" -var pair "harm/disk 2.0 0.3" \
+    -var skin 0.5 -var nwarm "$nwarm" -var nsteps "$nsteps" -log "$log" -screen none >/dev/null
+  local t n
+  t=$(grep "^Loop time" "$log" | tail -1 | awk '{print $4}')
+  n=$(grep "^Loop time" "$log" | tail -1 | awk '{print $(NF-1)}')
+  python3 -c "print($n * $nsteps / $t)"
+}
+ours() { OMP_PROC_BIND=false "$1" "$2" "$nsteps" "$3" "$4" "$nwarm" 0.002 | cut -d, -f6; }
+echo "rep,n,cores,engine,atom_steps_per_s"
+for n in 3000 30000; do
+  reps=$r3; [[ $n == 30000 ]] && reps=$r30
+  xyz=$work/p$n/packing.xyz data=$work/p$n/packing.data
+  for rep in $(seq 1 "$reps"); do
+    for cores in 1 2; do
+      echo "$rep,$n,$cores,before,$(ours "$base" "$xyz" $cores 0)"
+      echo "$rep,$n,$cores,after,$(ours "$new" "$xyz" $cores 0)"
+      echo "$rep,$n,$cores,lammps_harm_disk,$(lammps $cores "$data")"
+      echo "$rep,$n,$cores,before_aging,$(ours "$base" "$xyz" $cores 0.01)"
+      echo "$rep,$n,$cores,after_aging,$(ours "$new" "$xyz" $cores 0.01)"
+    done
+  done
+done
