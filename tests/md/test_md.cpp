@@ -272,8 +272,9 @@ TEST(NeighbourList, MatchesBruteForceAtAnyOffset) {
             double dx = pp.x[j] - pp.x[i], dy = pp.y[j] - pp.y[i];
             e.box().minimum_image(dx, dy);
             const double c = pp.radius[i] + pp.radius[j];
-            if (dx * dx + dy * dy < c * c)
+            if (dx * dx + dy * dy < c * c) {
               EXPECT_TRUE(std::binary_search(pairs.begin(), pairs.end(), std::make_pair<std::int32_t, std::int32_t>(i, j)));
+            }
           }
       }
       for (int s = 0; s < 300; ++s) e.step();
