@@ -3,6 +3,7 @@
 
 #include "aging/aging.hpp"
 #include "core/error.hpp"
+#include "core/validate.hpp"
 
 namespace md {
 
@@ -49,16 +50,11 @@ Params params_from_config(const core::Config& cfg) {
   p.barostat_modulus = cfg.get_double("md.barostat_modulus");
   p.max_step_move = cfg.get_double("md.max_step_move");
   p.min_distance_ratio = cfg.get_double("md.min_distance_ratio");
-  const std::string b = cfg.get_string("md.barostat");
-  if (b == "normal")
-    p.barostat = Barostat::normal;
-  else if (b == "none")
-    p.barostat = Barostat::none;
-  else
-    throw core::Error("md.barostat = \"" + b + "\" is unknown: must be \"normal\" or \"none\"");
+  constexpr Barostat barostats[] = {Barostat::normal, Barostat::none};
+  p.barostat = barostats[core::choice("md.barostat", cfg.get_string("md.barostat"), {"normal", "none"})];
   p.validate("md.");
   const double rate = cfg.get_double("md.rate");
-  if (!(rate >= 0.0)) throw core::Error("md.rate must be >= 0");
+  core::require(rate >= 0.0, "md.rate", rate, "must be >= 0");
   return p;
 }
 
@@ -71,11 +67,11 @@ PrepareSpec prepare_from_config(const core::Config& cfg) {
   s.pressure_tol = cfg.get_double("md.prep_pressure_tol");
   s.energy_tol = cfg.get_double("md.prep_energy_tol");
   s.ke_tol = cfg.get_double("md.prep_ke_tol");
-  if (!(s.phi0 > 0.05 && s.phi0 < 1.2)) throw core::Error("md.prep_phi0 must be in (0.05, 1.2)");
-  if (!(s.drag >= 0.0)) throw core::Error("md.prep_drag must be >= 0");
-  if (!(s.tau > 0.0)) throw core::Error("md.prep_tau must be > 0");
-  if (s.max_steps < 1000) throw core::Error("md.prep_max_steps must be >= 1000");
-  if (cfg.get_int("md.n") < 10) throw core::Error("md.n must be >= 10");
+  core::require(s.phi0 > 0.05 && s.phi0 < 1.2, "md.prep_phi0", s.phi0, "must be in (0.05, 1.2)");
+  core::require(s.drag >= 0.0, "md.prep_drag", s.drag, "must be >= 0");
+  core::require(s.tau > 0.0, "md.prep_tau", s.tau, "must be > 0");
+  core::require(s.max_steps >= 1000, "md.prep_max_steps", double(s.max_steps), "must be >= 1000");
+  core::require(cfg.get_int("md.n") >= 10, "md.n", double(cfg.get_int("md.n")), "must be >= 10");
   return s;
 }
 
@@ -87,9 +83,9 @@ ShearSpec shear_from_config(const core::Config& cfg) {
   s.snapshot_every = cfg.get_int("md.snapshot_every");
   s.checkpoint_every = cfg.get_int("md.checkpoint_every");
   if (!(s.strain > 0.0) && !(s.time > 0.0)) throw core::Error("md.strain must be > 0 (or md.time > 0)");
-  if (s.sample_every < 1) throw core::Error("md.sample_every must be >= 1");
-  if (s.snapshot_every < 0) throw core::Error("md.snapshot_every must be >= 0");
-  if (s.checkpoint_every < 0) throw core::Error("md.checkpoint_every must be >= 0");
+  core::require(s.sample_every >= 1, "md.sample_every", double(s.sample_every), "must be >= 1");
+  core::require(s.snapshot_every >= 0, "md.snapshot_every", double(s.snapshot_every), "must be >= 0");
+  core::require(s.checkpoint_every >= 0, "md.checkpoint_every", double(s.checkpoint_every), "must be >= 0");
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/threads.hpp"
+#include "core/validate.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -42,20 +43,17 @@ std::string num(double v) {
 
 // ---------------------------------------------------------------------------------------------
 void Params::validate(const std::string& prefix) const {
-  auto need = [&](bool ok, const char* key, const char* what) {
-    if (!ok) throw core::Error(prefix + key + " " + what);
-  };
-  need(std::isfinite(dt) && dt > 0.0, "dt", "must be > 0");
-  need(std::isfinite(damping) && damping >= 0.0, "damping", "must be >= 0");
-  need(std::isfinite(v0) && v0 >= 0.0, "v0", "must be >= 0");
-  need(std::isfinite(alpha) && alpha > 0.0 && alpha < 1.0, "alpha", "must be in (0, 1)");
-  need(std::isfinite(skin) && skin > 0.0, "skin", "must be > 0");
-  need(std::isfinite(drag) && drag >= 0.0, "drag", "must be >= 0");
-  need(std::isfinite(pressure) && pressure > 0.0, "pressure", "must be > 0");
-  need(std::isfinite(barostat_tau) && barostat_tau > 0.0, "barostat_tau", "must be > 0");
-  need(std::isfinite(barostat_modulus) && barostat_modulus > 0.0, "barostat_modulus", "must be > 0");
-  need(std::isfinite(max_step_move) && max_step_move > 0.0, "max_step_move", "must be > 0");
-  need(min_distance_ratio >= 0.0 && min_distance_ratio < 1.0, "min_distance_ratio", "must be in [0, 1)");
+  core::require(std::isfinite(dt) && dt > 0.0, prefix + "dt", dt, "must be > 0");
+  core::require(std::isfinite(damping) && damping >= 0.0, prefix + "damping", damping, "must be >= 0");
+  core::require(std::isfinite(v0) && v0 >= 0.0, prefix + "v0", v0, "must be >= 0");
+  core::require(std::isfinite(alpha) && alpha > 0.0 && alpha < 1.0, prefix + "alpha", alpha, "must be in (0, 1)");
+  core::require(std::isfinite(skin) && skin > 0.0, prefix + "skin", skin, "must be > 0");
+  core::require(std::isfinite(drag) && drag >= 0.0, prefix + "drag", drag, "must be >= 0");
+  core::require(std::isfinite(pressure) && pressure > 0.0, prefix + "pressure", pressure, "must be > 0");
+  core::require(std::isfinite(barostat_tau) && barostat_tau > 0.0, prefix + "barostat_tau", barostat_tau, "must be > 0");
+  core::require(std::isfinite(barostat_modulus) && barostat_modulus > 0.0, prefix + "barostat_modulus", barostat_modulus, "must be > 0");
+  core::require(std::isfinite(max_step_move) && max_step_move > 0.0, prefix + "max_step_move", max_step_move, "must be > 0");
+  core::require(min_distance_ratio >= 0.0 && min_distance_ratio < 1.0, prefix + "min_distance_ratio", min_distance_ratio, "must be in [0, 1)");
 }
 
 void Particles::resize(std::size_t n) {
