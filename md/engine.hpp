@@ -121,7 +121,13 @@ class Engine {
 
   //! One velocity Verlet step (see header). Throws InstabilityError (state left as after the
   //! failing step) on non-finite values, a too large move or an overlap beyond the limit.
-  void step();
+  //! need_stress = false skips the stress sums (last().interaction, dissipative, kinetic keep
+  //! the values of step stress_step()); every other bit of the state and of last() is the same.
+  //! With a barostat on the stress is always computed; turning a barostat on right after a step
+  //! without stress throws core::Error.
+  void step(bool need_stress = true);
+  //! The step whose stress last() holds.
+  std::int64_t stress_step() const { return stress_step_; }
 
   const Params& params() const { return params_; }
   //! Changes the parameters between steps (validated by the caller).
@@ -166,7 +172,11 @@ class Engine {
  private:
   Engine() = default;
   void build_list(bool sort);
-  void compute_forces_and_kick(bool kick);
+  struct ForcePass;  // engine.cpp
+  ForcePass begin_forces(bool kick, bool stress);
+  void run_forces(ForcePass& f);
+  void end_forces(const ForcePass& f);
+  void compute_forces_and_kick(bool kick, bool stress = true);
   bool needs_rebuild(double max_disp2) const;
   std::string advice() const;
   double smallest_distance_ratio() const;
@@ -197,6 +207,7 @@ class Engine {
   std::int64_t rebuilds_ = 0;
 
   StepObservables obs_;
+  std::int64_t stress_step_ = 0;  //!< the step whose stress obs_ holds (not serialised)
 };
 
 }  // namespace md

@@ -1,7 +1,8 @@
 // bench/md/md_bench.cpp -- standalone timing of the MD engine on the peer workload.
 //
-// usage: md_bench PACKING.xyz [steps=20000] [threads=1] [v0=0] [warm=1000] [rate=0.002] [tile=1]
-// tile = K replicates the packing K x K times (N -> K^2 N) for the size scan.
+// usage: md_bench PACKING.xyz [steps=20000] [threads=1] [v0=0] [warm=1000] [rate=0.002] [tile=1] [stress=0]
+// tile = K replicates the packing K x K times (N -> K^2 N) for the size scan. stress = 1 computes
+// the stress on every step (as before the third pass); 0 skips it (fixed volume needs none).
 // Shears the packing (repulsion + dissipation; aging attraction if v0 > 0, G = log(1+s/30)),
 // dt = 0.01, skin 0.5, fixed volume (as the LAMMPS deck), and prints one CSV line:
 //   n,threads,v0,steps,seconds,atom_steps_per_s,rebuilds,bytes_per_particle,cpu_seconds
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   const long warm = argc > 5 ? std::atol(argv[5]) : 1000;
   const double rate = argc > 6 ? std::atof(argv[6]) : 0.002;
   const int tile = argc > 7 ? std::atoi(argv[7]) : 1;
+  const bool stress = argc > 8 && std::atoi(argv[8]) != 0;
   core::set_threads(threads);
   md::Snapshot s = md::read_xyz(argv[1]);
   if (tile > 1) {
@@ -52,7 +54,7 @@ int main(int argc, char** argv) {
   p.v0 = v0;
   p.barostat = md::Barostat::none;
   md::Engine e = md::start_shear(s.particles, s.box, p, constant_g ? aging::Aging{aging::Constant{1.0}, false} : aging::Aging{aging::Logarithmic{30.0, 0.0}, false}, rate);
-  for (long k = 0; k < warm; ++k) e.step();
+  for (long k = 0; k < warm; ++k) e.step(stress);  // fixed volume: no stress needed
   const auto r0 = e.rebuilds();
   auto cpu = [] {
     timespec ts;
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
   };
   const double c0 = cpu();
   const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < steps; ++k) e.step();
+  for (long k = 0; k < steps; ++k) e.step(stress);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double csec = cpu() - c0;
   const double n = double(e.particles().size());

@@ -2,6 +2,8 @@
 # bench/md/run_interleaved.sh -- before/after/LAMMPS, interleaved, several repetitions (medians).
 # usage: run_interleaved.sh BASE_BENCH NEW_BENCH REPS_3000 REPS_30000 [NSTEPS=20000] [NWARM=1000]
 # Prints CSV: rep,n,cores,engine,atom_steps_per_s (wall). Packings and LAMMPS as run_lammps_bench.sh.
+# AFTER_STRESS=1 adds after_stress (NEW_BENCH with the stress on every step, md_bench's 8th
+# argument); SIZES="3000 30000" (default) picks the system sizes.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 base=$1 new=$2 r3=$3 r30=$4 nsteps=${5:-20000} nwarm=${6:-1000}
@@ -18,15 +20,16 @@ lammps() {
   n=$(grep "^Loop time" "$log" | tail -1 | awk '{print $(NF-1)}')
   python3 -c "print($n * $nsteps / $t)"
 }
-ours() { OMP_PROC_BIND=false "$1" "$2" "$nsteps" "$3" "$4" "$nwarm" 0.002 | cut -d, -f6; }
+ours() { OMP_PROC_BIND=false "$1" "$2" "$nsteps" "$3" "$4" "$nwarm" 0.002 1 "${5:-0}" | cut -d, -f6; }
 echo "rep,n,cores,engine,atom_steps_per_s"
-for n in 3000 30000; do
+for n in ${SIZES:-3000 30000}; do
   reps=$r3; [[ $n == 30000 ]] && reps=$r30
   xyz=$work/p$n/packing.xyz data=$work/p$n/packing.data
   for rep in $(seq 1 "$reps"); do
     for cores in 1 2; do
       echo "$rep,$n,$cores,before,$(ours "$base" "$xyz" $cores 0)"
       echo "$rep,$n,$cores,after,$(ours "$new" "$xyz" $cores 0)"
+      [[ ${AFTER_STRESS:-0} == 1 ]] && echo "$rep,$n,$cores,after_stress,$(ours "$new" "$xyz" $cores 0 1)"
       echo "$rep,$n,$cores,lammps_harm_disk,$(lammps $cores "$data")"
       echo "$rep,$n,$cores,before_aging,$(ours "$base" "$xyz" $cores 0.01)"
       echo "$rep,$n,$cores,after_aging,$(ours "$new" "$xyz" $cores 0.01)"

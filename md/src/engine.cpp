@@ -83,6 +83,9 @@ Engine::Engine(Params params, aging::Aging aging, Particles particles, LeesEdwar
     double sx, sy;
     box_.wrap(p_.x[i], p_.y[i], p_.vx[i], sx, sy);
   }
+#ifdef _OPENMP
+  omp_set_dynamic(0);  // the step's single parallel region needs its full team
+#endif
   formed_.clear();
   build_list(true);
   compute_forces_and_kick(false);
@@ -338,7 +341,7 @@ struct Geometry {
 // kAttract: compute the aging blend factor pb (skipped when the attraction is off: it costs two
 // divisions per entry). The overlap check needs no division either: t[7] is 0 for a contact
 // with d < lim S (lim = md.min_distance_ratio), else 1; the exact ratio is computed only then.
-template <bool kAttract>
+template <bool kAttract, bool kStress>
 inline __attribute__((always_inline)) void entry_math_body(
     int m, const Geometry& g, const std::int32_t* __restrict own, const std::int32_t* __restrict nbr,
     const double* __restrict x, const double* __restrict y, const double* __restrict vx,
@@ -380,8 +383,10 @@ inline __attribute__((always_inline)) void entry_math_body(
     const double fxc = fr * dx, fyc = fr * dy;
     pfx[q] = fxc + fxd;
     pfy[q] = fyc + fyd;
-    B.t[0][q] = fxc * dx, B.t[1][q] = fxc * dy, B.t[2][q] = fyc * dy;
-    B.t[3][q] = fxd * dx, B.t[4][q] = fxd * dy, B.t[5][q] = fyd * dx, B.t[6][q] = fyd * dy;
+    if constexpr (kStress) {
+      B.t[0][q] = fxc * dx, B.t[1][q] = fxc * dy, B.t[2][q] = fyc * dy;
+      B.t[3][q] = fxd * dx, B.t[4][q] = fxd * dy, B.t[5][q] = fyd * dx, B.t[6][q] = fyd * dy;
+    }
     B.t[7][q] = r2 < lim2 * (sij * sij) ? 0.0 : 1.0;  // lim < 1: only contacts can be flagged
   }
   double mn[kLanes] = {1.0, 1.0, 1.0, 1.0};
@@ -393,14 +398,17 @@ inline __attribute__((always_inline)) void entry_math_body(
   }
   for (int l = 0; l < kLanes; ++l) sums[7] = mn[l] < sums[7] ? mn[l] : sums[7];
   // stress sums in kLanes explicit partial sums (same order whatever the vector width)
-  for (int c : {0, 1, 2, 3, 4, 5, 6, 8}) {
+  auto lane_sum = [&](int c) {
     double acc[kLanes] = {0.0, 0.0, 0.0, 0.0};
     int q = 0;
     for (; q + kLanes <= m; q += kLanes)
       for (int l = 0; l < kLanes; ++l) acc[l] += B.t[c][q + l];
     for (; q < m; ++q) acc[q % kLanes] += B.t[c][q];
     sums[c] += (acc[0] + acc[1]) + (acc[2] + acc[3]);
-  }
+  };
+  if constexpr (kStress)
+    for (int c : {0, 1, 2, 3, 4, 5, 6}) lane_sum(c);
+  lane_sum(8);
 }
 
 #if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GNUC__) && !defined(__clang__)
@@ -409,24 +417,38 @@ inline __attribute__((always_inline)) void entry_math_body(
 #define MD_CLONES
 #endif
 MD_CLONES void entry_math_attract(int m, const Geometry& g, const std::int32_t* __restrict own,
-                                  const std::int32_t* __restrict nbr, const double* __restrict x,
-                                  const double* __restrict y, const double* __restrict vx,
-                                  const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
-                                  double* __restrict pfx, double* __restrict pfy, double* __restrict formed,
-                                  double clock, double* __restrict sums) {
-  entry_math_body<true>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
+    const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y,
+    const double* __restrict vx, const double* __restrict vy, const double* __restrict r,
+    EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,
+    double* __restrict formed, double clock, double* __restrict sums) {
+  entry_math_body<true, true>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
+}
+MD_CLONES void entry_math_attract_nostress(int m, const Geometry& g, const std::int32_t* __restrict own,
+    const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y,
+    const double* __restrict vx, const double* __restrict vy, const double* __restrict r,
+    EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,
+    double* __restrict formed, double clock, double* __restrict sums) {
+  entry_math_body<true, false>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
 }
 MD_CLONES void entry_math_plain(int m, const Geometry& g, const std::int32_t* __restrict own,
-                                const std::int32_t* __restrict nbr, const double* __restrict x,
-                                const double* __restrict y, const double* __restrict vx,
-                                const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
-                                double* __restrict pfx, double* __restrict pfy, double* __restrict formed,
-                                double clock, double* __restrict sums) {
-  entry_math_body<false>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
+    const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y,
+    const double* __restrict vx, const double* __restrict vy, const double* __restrict r,
+    EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,
+    double* __restrict formed, double clock, double* __restrict sums) {
+  entry_math_body<false, true>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
+}
+MD_CLONES void entry_math_plain_nostress(int m, const Geometry& g, const std::int32_t* __restrict own,
+    const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y,
+    const double* __restrict vx, const double* __restrict vy, const double* __restrict r,
+    EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,
+    double* __restrict formed, double clock, double* __restrict sums) {
+  entry_math_body<false, false>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
 }
 #undef MD_CLONES
 
-template <int kAging>  // 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
+// kStress: accumulate the pair stress (off on steps that need no stress; the forces, clocks,
+// contact count and overlap flag are the same bits either way)
+template <int kAging, bool kStress>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
 void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
   const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
                      a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2};
@@ -450,7 +472,8 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
     }
     const std::size_t iend = i;
     const int m = start[iend] - e0;
-    (kAging > 0 ? entry_math_attract : entry_math_plain)(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
+    (kAging > 0 ? (kStress ? entry_math_attract : entry_math_attract_nostress)
+                : (kStress ? entry_math_plain : entry_math_plain_nostress))(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
                clock, sums);
     // the aging attraction G(tau) V_ag' in its blend zone, for the few entries inside it
     if constexpr (kAging > 0) {
@@ -470,7 +493,7 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
         const double fx = fr * dx, fy = fr * dy;
         pfx[e0 + q] += fx;
         pfy[e0 + q] += fy;
-        ag[0] += fx * dx, ag[1] += fx * dy, ag[2] += fy * dy;
+        if constexpr (kStress) ag[0] += fx * dx, ag[1] += fx * dy, ag[2] += fy * dy;
       }
     }
     // per-particle sums, in list order
@@ -496,48 +519,71 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
 
 }  // namespace
 
-void Engine::compute_forces_and_kick(bool kick) {
-  const std::size_t n = p_.size();
-  const std::size_t nb = (n + kBlock - 1) / kBlock;
-  std::vector<BlockSums> sums(nb);
-  ForceArgs a{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
+// One force pass, split so that step() can run it inside the parallel region of the drift:
+// begin_forces (serial: arguments and the per-block sums), run_forces (called by every thread of
+// an enclosing parallel region: orphaned worksharing loops), end_forces (serial: the
+// block-ordered reduction into obs_).
+struct Engine::ForcePass {
+  ForceArgs a;
+  int mode = 2;
+  std::vector<BlockSums> sums;
+  std::size_t n = 0, nb = 0;
+  double half = 0.0, rate = 0.0, hly = 0.0;
+  bool kick = false, stress = true;
+};
+
+Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
+  ForcePass f;
+  f.n = p_.size();
+  f.nb = (f.n + kBlock - 1) / kBlock;
+  f.sums.resize(f.nb);
+  f.a = ForceArgs{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
               p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
               pfx_.data(),  pfy_.data(),      box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
               aging_clock_, &aging_,          0.0,          aging::Logarithmic{},         0.0,
               params_.min_distance_ratio * params_.min_distance_ratio};
-  int mode = 2;
+  f.mode = 2;
   if (params_.v0 == 0.0) {
-    mode = 0;
+    f.mode = 0;
   } else if (aging_.is_constant()) {
-    a.g_const = aging_.value(0.0);
-    mode = a.g_const == 0.0 ? 0 : 1;
+    f.a.g_const = aging_.value(0.0);
+    f.mode = f.a.g_const == 0.0 ? 0 : 1;
   } else if (const auto* l = std::get_if<aging::Logarithmic>(&aging_.law)) {
-    a.log_law = *l, a.log_tau0 = std::log(l->tau0);
-    mode = 3;
+    f.a.log_law = *l, f.a.log_tau0 = std::log(l->tau0);
+    f.mode = 3;
   }
-  const double half = 0.5 * params_.dt;
-  const double rate = box_.rate, hly = 0.5 * box_.ly;
-  const int nt = nthreads_for(n);
-#pragma omp parallel num_threads(nt)
-  {
+  f.half = 0.5 * params_.dt;
+  f.rate = box_.rate, f.hly = 0.5 * box_.ly;
+  f.kick = kick, f.stress = stress;
+  return f;
+}
+
+void Engine::run_forces(ForcePass& f) {
+  const std::size_t n = f.n, nb = f.nb;
+  const ForceArgs& a = f.a;
+  const int mode = f.mode + (f.stress ? 0 : 4);
 #pragma omp for schedule(static)
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
-    BlockSums& s = sums[b];
+    BlockSums& s = f.sums[b];
     static thread_local EntryBuffer buf;
-    if (mode == 0)
-      force_range<0>(a, i0, i1, s, buf);
-    else if (mode == 1)
-      force_range<1>(a, i0, i1, s, buf);
-    else if (mode == 3)
-      force_range<3>(a, i0, i1, s, buf);
-    else
-      force_range<2>(a, i0, i1, s, buf);
+    switch (mode) {
+      case 0: force_range<0, true>(a, i0, i1, s, buf); break;
+      case 1: force_range<1, true>(a, i0, i1, s, buf); break;
+      case 2: force_range<2, true>(a, i0, i1, s, buf); break;
+      case 3: force_range<3, true>(a, i0, i1, s, buf); break;
+      case 4: force_range<0, false>(a, i0, i1, s, buf); break;
+      case 5: force_range<1, false>(a, i0, i1, s, buf); break;
+      case 6: force_range<2, false>(a, i0, i1, s, buf); break;
+      default: force_range<3, false>(a, i0, i1, s, buf); break;
+    }
   }  // implicit barrier: every pair force is stored before the gather
+  const double half = f.half, rate = f.rate, hly = f.hly;
+  const bool kick = f.kick;
 #pragma omp for schedule(static)
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
-    BlockSums& s = sums[b];
+    BlockSums& s = f.sums[b];
     // Newton's third law: subtract the pair forces of the entries naming i as partner, in
     // entry order; then the second half kick (unit mass) and the kinetic stress.
     const double* __restrict pfx = pfx_.data();
@@ -562,9 +608,11 @@ void Engine::compute_forces_and_kick(bool kick) {
     }
     s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
   }
-  }  // omp parallel
+}
+
+void Engine::end_forces(const ForcePass& f) {
   BlockSums t;
-  for (const auto& s : sums) {
+  for (const auto& s : f.sums) {
     t.ixx += s.ixx, t.ixy += s.ixy, t.iyx += s.iyx, t.iyy += s.iyy;
     t.dxx += s.dxx, t.dxy += s.dxy, t.dyx += s.dyx, t.dyy += s.dyy;
     t.kxx += s.kxx, t.kxy += s.kxy, t.kyy += s.kyy, t.ke += s.ke;
@@ -573,23 +621,37 @@ void Engine::compute_forces_and_kick(bool kick) {
   }
   const double inv_a = 1.0 / box_.area();
   const double h = inv_a;  // each pair once (half list)
-  obs_.interaction = {h * t.ixx, h * t.ixy, h * t.iyx, h * t.iyy};
-  obs_.dissipative = {h * t.dxx, h * t.dxy, h * t.dyx, h * t.dyy};
-  obs_.kinetic = {-inv_a * t.kxx, -inv_a * t.kxy, -inv_a * t.kxy, -inv_a * t.kyy};
+  if (f.stress) {
+    obs_.interaction = {h * t.ixx, h * t.ixy, h * t.iyx, h * t.iyy};
+    obs_.dissipative = {h * t.dxx, h * t.dxy, h * t.dyx, h * t.dyy};
+    obs_.kinetic = {-inv_a * t.kxx, -inv_a * t.kxy, -inv_a * t.kxy, -inv_a * t.kyy};
+  }
   obs_.kinetic_energy = t.ke;
   obs_.contacts = t.contacts;
   // a flagged contact (d < lim S): the exact smallest ratio (rare: the step is about to fail)
   obs_.min_distance_ratio = t.min_ratio2 < 1.0 ? smallest_distance_ratio() : 1.0;
 }
 
+void Engine::compute_forces_and_kick(bool kick, bool stress) {
+  ForcePass f = begin_forces(kick, stress);
+#pragma omp parallel num_threads(nthreads_for(f.n))
+  run_forces(f);
+  end_forces(f);
+  if (stress) stress_step_ = step_;
+}
+
 // ---------------------------------------------------------------------------------------------
-void Engine::step() {
+void Engine::step(bool need_stress) {
   const std::size_t n = p_.size();
   const double dt = params_.dt, half = 0.5 * dt;
+  const bool stress = need_stress || params_.barostat != Barostat::none;
 
   // Cell update for this step: barostat scaling from the stress at t, offset advance.
   double sx = 1.0, sy = 1.0;
   if (params_.barostat != Barostat::none) {
+    if (stress_step_ != step_)
+      throw core::Error("md: the barostat needs the stress of step " + std::to_string(step_) +
+                        ", which was stepped without it (Engine::step(false) while the barostat was off)");
     const double p = params_.barostat == Barostat::normal ? obs_.p_yy()
                                                           : 0.5 * (obs_.p_xx() + obs_.p_yy());
     double rate_ln = (p - params_.pressure) / (params_.barostat_modulus * params_.barostat_tau);
@@ -606,14 +668,25 @@ void Engine::step() {
   strain_ += rdt;
   const double hly = 0.5 * box_.ly;
 
+  // The force pass of this step reads the aging clock at t + dt (restored if the step fails).
+  const double clock_before = aging_clock_;
+  if (!aging_.frozen) aging_clock_ += dt;
+  ForcePass f = begin_forces(true, stress);
+
   // Half kick, drift, affine scaling, wrap; advect the reference points with the affine flow.
+  // Then, in the same parallel region (one fork/join per step), the force pass, unless the
+  // move check fails or the list must be rebuilt (every thread reads the same reduced maxima
+  // after the drift loop's barrier, so all take the same branch).
   double max_move2 = 0.0, max_disp2 = 0.0;
   const LeesEdwardsBox box = box_;
   const int nt = nthreads_for(n);
   const std::size_t nb = (n + kBlock - 1) / kBlock;
+  const double lim = params_.max_step_move;
   // Every per-particle loop runs over the same blocks with the same static schedule, so each
   // thread keeps working on the same particles (their data stay in its core's cache).
-#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : max_move2, max_disp2)
+#pragma omp parallel num_threads(nt)
+  {
+#pragma omp for schedule(static) reduction(max : max_move2, max_disp2)
   for (std::size_t b = 0; b < nb; ++b)
   for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
     double vx = p_.vx[i] + half * p_.fx[i];
@@ -632,9 +705,11 @@ void Engine::step() {
     refx_[i] = rx, refy_[i] = ry;
     const double ex = x - rx, ey = y - ry;
     max_disp2 = std::max(max_disp2, ex * ex + ey * ey);
-  }
-  const double lim = params_.max_step_move;
+  }  // implicit barrier: the reduced maxima are visible to every thread
+  if (max_move2 <= lim * lim && !needs_rebuild(max_disp2)) run_forces(f);
+  }  // omp parallel
   if (!(max_move2 <= lim * lim)) {
+    aging_clock_ = clock_before;
     throw InstabilityError(
         "md: unstable at step " + std::to_string(step_ + 1) + " (t = " + num(time_ + dt) + "): " +
         (std::isfinite(max_move2) ? "a particle moved " + num(std::sqrt(max_move2)) +
@@ -642,14 +717,18 @@ void Engine::step() {
                                   : std::string("non-finite positions or velocities")) +
         ". " + advice());
   }
-  if (needs_rebuild(max_disp2)) build_list(true);
-
-  if (!aging_.frozen) aging_clock_ += dt;
-  compute_forces_and_kick(true);
+  if (needs_rebuild(max_disp2)) {
+    build_list(true);
+    f = begin_forces(true, stress);  // the arrays were permuted and reallocated
+#pragma omp parallel num_threads(nt)
+    run_forces(f);
+  }
+  end_forces(f);
   time_ += dt;
   ++step_;
-  if (!std::isfinite(obs_.kinetic_energy) || !std::isfinite(obs_.interaction.xy) ||
-      !std::isfinite(obs_.interaction.yy))
+  if (stress) stress_step_ = step_;
+  if (!std::isfinite(obs_.kinetic_energy) ||
+      (stress && (!std::isfinite(obs_.interaction.xy) || !std::isfinite(obs_.interaction.yy))))
     throw InstabilityError("md: unstable at step " + std::to_string(step_) + " (t = " + num(time_) +
                            "): non-finite forces or velocities. " + advice());
   if (params_.min_distance_ratio > 0.0 && obs_.min_distance_ratio < params_.min_distance_ratio)
@@ -844,6 +923,10 @@ Engine Engine::load_state(const std::string& in, const aging::Aging& aging) {
     if (j < 0 || static_cast<std::uint64_t>(j) >= n)
       throw core::Error("md: checkpoint state is inconsistent (neighbour index)");
   e.build_reverse();
+  e.stress_step_ = e.step_;  // a saved state carries the stress of its step
+#ifdef _OPENMP
+  omp_set_dynamic(0);
+#endif
   e.params_.validate("checkpoint md.");
   return e;
 }

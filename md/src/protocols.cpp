@@ -94,8 +94,14 @@ ShearEnd run_shear(Engine& e, const ShearSpec& spec, ShearObserver& obs) {
       obs.checkpoint(e, scratch);
       return ShearEnd::stopped;
     }
+    // the stress only where it is read (samples) or stored (states, the last step); the
+    // barostat computes it on every step anyway, and the trajectory does not depend on it
+    const std::int64_t next = e.step_count() + 1;
+    auto at_next = [&](std::int64_t every) { return every > 0 && next % every == 0; };
+    const bool need_stress = next == last || at_next(spec.sample_every) ||
+                             at_next(spec.good_state_every) || at_next(spec.checkpoint_every);
     try {
-      e.step();
+      e.step(need_stress);
     } catch (const InstabilityError&) {
       obs.unstable(good);
       throw;

@@ -516,6 +516,40 @@ TEST(Prepare, ReachesTargetPressure) {
   EXPECT_NEAR(pk.box.lx, pk.box.ly, 1e-9);
 }
 
+// ---- stress on demand ---------------------------------------------------------------------------
+TEST(Engine, StressOnDemandLeavesTrajectoryBitIdentical) {
+  core::set_threads(2);
+  const Packing& pk = packing200();
+  Params q;
+  q.barostat = Barostat::none;
+  q.skin = 0.2;
+  Engine a = start_shear(pk.p, pk.box, q, log_aging(), 0.01);
+  Engine b = start_shear(pk.p, pk.box, q, log_aging(), 0.01);
+  std::string sa, sb;
+  for (int s = 1; s <= 700; ++s) {
+    a.step();
+    const bool need = s % 7 == 0;
+    b.step(need);
+    ASSERT_EQ(a.last().kinetic_energy, b.last().kinetic_energy) << s;
+    ASSERT_EQ(a.last().contacts, b.last().contacts) << s;
+    if (need) {
+      EXPECT_EQ(b.stress_step(), s);
+      ASSERT_EQ(a.last().interaction.xy, b.last().interaction.xy) << s;
+      ASSERT_EQ(a.last().dissipative.yx, b.last().dissipative.yx) << s;
+      ASSERT_EQ(a.last().kinetic.xy, b.last().kinetic.xy) << s;
+      a.save_state(sa), b.save_state(sb);
+      ASSERT_EQ(sa, sb) << s;  // every bit of the state, the stress included
+    }
+  }
+  EXPECT_GT(a.rebuilds(), 1);
+  // a barostat switched on right after a step without stress is refused
+  b.step(false);
+  Params on = q;
+  on.barostat = Barostat::normal;
+  b.set_params(on);
+  EXPECT_THROW(b.step(), core::Error);
+}
+
 // ---- checkpoints --------------------------------------------------------------------------------
 TEST(Checkpoint, ResumeIsBitIdentical) {
   core::set_threads(2);
