@@ -416,34 +416,22 @@ inline __attribute__((always_inline)) void entry_math_body(
 #else
 #define MD_CLONES
 #endif
-MD_CLONES void entry_math_attract(int m, const Geometry& g, const std::int32_t* __restrict own,
-    const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y,
-    const double* __restrict vx, const double* __restrict vy, const double* __restrict r,
-    EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,
-    double* __restrict formed, double clock, double* __restrict sums) {
-  entry_math_body<true, true>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
-}
-MD_CLONES void entry_math_attract_nostress(int m, const Geometry& g, const std::int32_t* __restrict own,
-    const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y,
-    const double* __restrict vx, const double* __restrict vy, const double* __restrict r,
-    EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,
-    double* __restrict formed, double clock, double* __restrict sums) {
-  entry_math_body<true, false>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
-}
-MD_CLONES void entry_math_plain(int m, const Geometry& g, const std::int32_t* __restrict own,
-    const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y,
-    const double* __restrict vx, const double* __restrict vy, const double* __restrict r,
-    EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,
-    double* __restrict formed, double clock, double* __restrict sums) {
-  entry_math_body<false, true>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
-}
-MD_CLONES void entry_math_plain_nostress(int m, const Geometry& g, const std::int32_t* __restrict own,
-    const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y,
-    const double* __restrict vx, const double* __restrict vy, const double* __restrict r,
-    EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,
-    double* __restrict formed, double clock, double* __restrict sums) {
-  entry_math_body<false, false>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock, sums);
-}
+// One runtime-dispatched (AVX2 / default) entry point per instantiation of the pair kernel:
+// target_clones is applied to these plain functions, not to the template itself.
+#define MD_ENTRY_MATH(name, kAttract, kStress)                                                   \
+  MD_CLONES void name(int m, const Geometry& g, const std::int32_t* __restrict own,             \
+      const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y, \
+      const double* __restrict vx, const double* __restrict vy, const double* __restrict r,     \
+      EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,                \
+      double* __restrict formed, double clock, double* __restrict sums) {                       \
+    entry_math_body<kAttract, kStress>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed,    \
+                                       clock, sums);                                            \
+  }
+MD_ENTRY_MATH(entry_math_attract, true, true)
+MD_ENTRY_MATH(entry_math_attract_nostress, true, false)
+MD_ENTRY_MATH(entry_math_plain, false, true)
+MD_ENTRY_MATH(entry_math_plain_nostress, false, false)
+#undef MD_ENTRY_MATH
 #undef MD_CLONES
 
 // kStress: accumulate the pair stress (off on steps that need no stress; the forces, clocks,
