@@ -31,8 +31,8 @@
 // so results do not depend on the thread count. Rebuilt when 2 max|non-affine displacement| + (accumulated strain + |ln of the
 // cell scaling|) * r_list reaches the skin; particles are sorted by cell at each rebuild.
 // Contact clocks live in the list entries (the formation time on an aging clock that stops when
-// aging is frozen, so only openings and formations write them); a rebuild carries them over by a
-// sorted merge on particle indices, no hash lookups.
+// aging is frozen, so only openings and formations write them); a rebuild carries them over by
+// looking each old contact up in its (sorted, short) new row, no hash lookups, no sort.
 #pragma once
 
 #include <cstdint>
@@ -205,6 +205,16 @@ class Engine {
   double log_scale_since_build_ = 0.0;
   double list_cutoff_max_ = 0.0;  //!< 2 R_max + skin
   std::int64_t rebuilds_ = 0;
+  // Buffers of build_list and build_reverse, kept between rebuilds so that a rebuild allocates
+  // (and page-faults) nothing once they have grown; not part of the state.
+  struct ListScratch {
+    std::vector<std::int32_t> cell, cell_start, order, inv, fill, members, count, rows, i32;
+    std::vector<std::int32_t> old_start, old_nbr;  // the previous list, until its clocks are carried
+    std::vector<double> old_formed, dbl;
+    std::vector<std::uint8_t> u8;
+    std::size_t row_cap = 32;  // row width of `rows` (doubled on overflow, then kept)
+  };
+  ListScratch scratch_;
 
   StepObservables obs_;
   std::int64_t stress_step_ = 0;  //!< the step whose stress obs_ holds (not serialised)

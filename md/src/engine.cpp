@@ -128,66 +128,61 @@ void Engine::build_list(bool sort) {
     return cy * ncx + cx;
   };
 
-  // Old contacts, to carry their clocks over: (i, j, formation time) in current indices.
-  struct Old {
-    std::int32_t i, j;
-    double age;  // the formation time on the aging clock
-  };
-  std::vector<Old> old;
-  if (!formed_.empty()) {
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::int32_t k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k)
-        if (formed_[k] != kOpen) old.push_back({static_cast<std::int32_t>(i), nbr_[k], formed_[k]});
-  }
+  // Every buffer below lives in scratch_ and is reused: a rebuild allocates nothing once the
+  // buffers have grown (fresh allocations cost page faults, the larger part of a rebuild).
+  ListScratch& w = scratch_;
+  // The old list keeps the contact clocks until they are carried over (swapped, not copied).
+  const bool carry = !formed_.empty();
+  w.old_start.swap(nbr_start_), w.old_nbr.swap(nbr_), w.old_formed.swap(formed_);
 
   // Counting sort by cell (stable in index).
-  std::vector<std::int32_t> cell(n);
-  std::vector<std::int32_t> cell_start(ncell + 1, 0);
+  w.cell.resize(n);
+  w.cell_start.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = cell_of(p_.x[i], p_.y[i]);
-    ++cell_start[cell[i] + 1];
+    w.cell[i] = cell_of(p_.x[i], p_.y[i]);
+    ++w.cell_start[w.cell[i] + 1];
   }
-  for (int c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
-  std::vector<std::int32_t> order(n);
-  {
-    std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order[fill[cell[i]]++] = static_cast<std::int32_t>(i);
-  }
-  std::vector<std::int32_t> cell_members;  // particle indices by cell (after sorting: identity)
+  for (int c = 0; c < ncell; ++c) w.cell_start[c + 1] += w.cell_start[c];
+  w.order.resize(n);
+  w.fill.assign(w.cell_start.begin(), w.cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) w.order[w.fill[w.cell[i]]++] = static_cast<std::int32_t>(i);
+  const std::int32_t* cell_start = w.cell_start.data();
+  const std::int32_t* cell_members;  // particle indices by cell (after sorting: identity)
+  w.inv.resize(n);                   // old index -> new index
   if (sort) {
     // Permute every per-particle array into cell order.
-    auto permute = [&](auto& v) {
-      auto tmp = v;
-      for (std::size_t k = 0; k < n; ++k) v[k] = tmp[order[k]];
+    auto permute = [&](auto& v, auto& tmp) {
+      tmp.resize(n);
+      for (std::size_t k = 0; k < n; ++k) tmp[k] = v[w.order[k]];
+      v.swap(tmp);
     };
-    permute(p_.x), permute(p_.y), permute(p_.vx), permute(p_.vy), permute(p_.fx), permute(p_.fy);
-    permute(p_.radius), permute(p_.id), permute(p_.tracer);
-    std::vector<std::int32_t> inv(n);
-    for (std::size_t k = 0; k < n; ++k) inv[order[k]] = static_cast<std::int32_t>(k);
-    for (auto& o : old) {
-      const std::int32_t a = inv[o.i], b = inv[o.j];
-      o.i = std::min(a, b), o.j = std::max(a, b);
-    }
-    cell_members.resize(n);
-    std::iota(cell_members.begin(), cell_members.end(), 0);
+    permute(p_.x, w.dbl), permute(p_.y, w.dbl), permute(p_.vx, w.dbl), permute(p_.vy, w.dbl);
+    permute(p_.fx, w.dbl), permute(p_.fy, w.dbl), permute(p_.radius, w.dbl);
+    permute(p_.id, w.i32), permute(p_.tracer, w.u8);
+    for (std::size_t k = 0; k < n; ++k) w.inv[w.order[k]] = static_cast<std::int32_t>(k);
+    w.members.resize(n);
+    std::iota(w.members.begin(), w.members.end(), 0);
+    cell_members = w.members.data();
   } else {
-    cell_members = order;
+    std::iota(w.inv.begin(), w.inv.end(), 0);
+    cell_members = w.order.data();
   }
 
   // Candidate rows, each sorted by neighbour index.
-  std::size_t cap = 32;
-  std::vector<std::int32_t> tmp;
-  std::vector<std::int32_t> count(n);
+  std::size_t cap = std::max<std::size_t>(w.row_cap, 32);
+  std::vector<std::int32_t>& count = w.count;
+  count.resize(n);
   const double skin = params_.skin;
   const int nt = nthreads_for(n);
   for (;;) {
-    tmp.assign(n * cap, 0);
+    if (w.rows.size() < n * cap) w.rows.resize(n * cap);  // never read before written
+    std::int32_t* rows = w.rows.data();
     bool overflow = false;
 #pragma omp parallel for schedule(static) num_threads(nt) reduction(|| : overflow)
     for (std::size_t i = 0; i < n; ++i) {
       const double xi = p_.x[i], yi = p_.y[i], ri = p_.radius[i];
       const int cyi = std::min(static_cast<int>(yi / wy), ncy - 1);
-      std::int32_t* row = &tmp[i * cap];
+      std::int32_t* row = rows + i * cap;
       std::size_t m = 0;
       for (int dyc = -1; dyc <= 1; ++dyc) {
         int cy = cyi + dyc;
@@ -225,8 +220,10 @@ void Engine::build_list(bool sort) {
     if (!overflow) break;
     cap *= 2;
   }
+  w.row_cap = cap;
 
-  nbr_start_.assign(n + 1, 0);
+  nbr_start_.resize(n + 1);
+  nbr_start_[0] = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (count[i] > kMaxRow)
       throw core::Error("md: disk " + std::to_string(p_.id[i]) + " has " + std::to_string(count[i]) +
@@ -236,26 +233,35 @@ void Engine::build_list(bool sort) {
   }
   nbr_.resize(nbr_start_[n]);
   formed_.assign(nbr_start_[n], kOpen);
+  {
+    const std::int32_t* rows = w.rows.data();
 #pragma omp parallel for schedule(static) num_threads(nt)
-  for (std::size_t i = 0; i < n; ++i)
-    std::copy_n(&tmp[i * cap], count[i], nbr_.begin() + nbr_start_[i]);
+    for (std::size_t i = 0; i < n; ++i)
+      std::copy_n(rows + i * cap, count[i], nbr_.begin() + nbr_start_[i]);
+  }
   build_reverse();
 
-  // Carry the ages over: old contacts grouped by i and sorted by j, merged with the new rows.
-  if (!old.empty()) {
-    std::sort(old.begin(), old.end(), [](const Old& a, const Old& b) {
-      return a.i != b.i ? a.i < b.i : a.j < b.j;
-    });
-    std::size_t q = 0;
-    for (std::size_t i = 0; i < n && q < old.size(); ++i) {
-      std::int32_t k = nbr_start_[i];
-      const std::int32_t kend = nbr_start_[i + 1];
-      while (q < old.size() && old[q].i == static_cast<std::int32_t>(i)) {
-        while (k < kend && nbr_[k] < old[q].j) ++k;
-        if (k < kend && nbr_[k] == old[q].j) formed_[k] = old[q].age;
-        ++q;  // a contact missing from the new list cannot happen (it is within S < S + skin)
+  // Carry the clocks over: each old contact (i, j), mapped to its new indices, is looked up in
+  // the new row of the smaller one (rows are sorted and short). Every new entry receives at most
+  // one clock, so the loop may run in parallel. A contact missing from the new list cannot
+  // happen (it is within S < S + skin).
+  if (carry) {
+    const std::int32_t* os = w.old_start.data();
+    const std::int32_t* on = w.old_nbr.data();
+    const double* of = w.old_formed.data();
+    const std::int32_t* inv = w.inv.data();
+    const std::size_t n_old = w.old_start.size() - 1;
+#pragma omp parallel for schedule(static) num_threads(nt)
+    for (std::size_t oi = 0; oi < n_old; ++oi)
+      for (std::int32_t k = os[oi]; k < os[oi + 1]; ++k) {
+        if (of[k] == kOpen) continue;
+        const std::int32_t a = inv[oi], b = inv[on[k]];
+        const std::int32_t lo = std::min(a, b), hi = std::max(a, b);
+        const std::int32_t* r0 = nbr_.data() + nbr_start_[lo];
+        const std::int32_t* r1 = nbr_.data() + nbr_start_[lo + 1];
+        const std::int32_t* it = std::lower_bound(r0, r1, hi);
+        if (it != r1 && *it == hi) formed_[it - nbr_.data()] = of[k];
       }
-    }
   }
 
   refx_.assign(p_.x.begin(), p_.x.end());
@@ -272,10 +278,11 @@ void Engine::build_reverse() {
   for (std::int32_t j : nbr_) ++rev_start_[j + 1];
   for (std::size_t i = 0; i < n; ++i) rev_start_[i + 1] += rev_start_[i];
   rev_.resize(nbr_.size());
-  std::vector<std::int32_t> fill(rev_start_.begin(), rev_start_.end() - 1);
+  std::vector<std::int32_t>& fill = scratch_.fill;
+  fill.assign(rev_start_.begin(), rev_start_.end() - 1);
   for (std::size_t e = 0; e < nbr_.size(); ++e) rev_[fill[nbr_[e]]++] = static_cast<std::int32_t>(e);
-  pfx_.assign(nbr_.size(), 0.0);
-  pfy_.assign(nbr_.size(), 0.0);
+  pfx_.resize(nbr_.size());  // every entry is written by the force pass before it is read
+  pfy_.resize(nbr_.size());
 }
 
 bool Engine::needs_rebuild(double max_disp2) const {
@@ -829,6 +836,11 @@ double Engine::bytes_per_particle() const {
   b += sizeof(std::int32_t) * p_.id.capacity() + p_.tracer.capacity();
   b += sizeof(std::int32_t) * (nbr_start_.capacity() + nbr_.capacity() + rev_start_.capacity() + rev_.capacity());
   b += sizeof(double) * (formed_.capacity() + pfx_.capacity() + pfy_.capacity());
+  const ListScratch& w = scratch_;  // the rebuild's buffers, kept between rebuilds
+  for (const auto* v : {&w.cell, &w.cell_start, &w.order, &w.inv, &w.fill, &w.members, &w.count,
+                        &w.rows, &w.i32, &w.old_start, &w.old_nbr})
+    b += sizeof(std::int32_t) * v->capacity();
+  b += sizeof(double) * (w.old_formed.capacity() + w.dbl.capacity()) + w.u8.capacity();
   return b / n;
 }
 
@@ -869,9 +881,37 @@ struct Reader {
 
 }  // namespace
 
+// Params field by field (a raw struct would carry its 4 padding bytes, whose content is
+// indeterminate, so equal states could give different files). The layout is the one of the
+// former raw write (the barostat as int32 followed by 4 zero bytes), so older checkpoints load.
+namespace {
+void put_params(std::string& out, const Params& p) {
+  for (double v : {p.dt, p.damping, p.v0, p.alpha, p.skin, p.drag}) put(out, v);
+  put(out, static_cast<std::int32_t>(p.barostat));
+  put(out, std::uint32_t{0});
+  for (double v : {p.pressure, p.barostat_tau, p.barostat_modulus, p.max_step_move, p.min_distance_ratio})
+    put(out, v);
+}
+Params get_params(Reader& r) {
+  Params p;
+  for (double* v : {&p.dt, &p.damping, &p.v0, &p.alpha, &p.skin, &p.drag}) *v = r.get<double>();
+  const auto b = r.get<std::int32_t>();
+  r.get<std::uint32_t>();  // padding of the former raw layout (any value)
+  if (b < 0 || b > static_cast<std::int32_t>(Barostat::isotropic))
+    throw core::Error("md: checkpoint state is inconsistent (barostat " + std::to_string(b) + ")");
+  p.barostat = static_cast<Barostat>(b);
+  for (double* v : {&p.pressure, &p.barostat_tau, &p.barostat_modulus, &p.max_step_move, &p.min_distance_ratio})
+    *v = r.get<double>();
+  return p;
+}
+static_assert(sizeof(Params) == 12 * sizeof(double), "Params changed: update put_params / get_params");
+static_assert(sizeof(LeesEdwardsBox) == 4 * sizeof(double) && sizeof(StepObservables) == 15 * sizeof(double),
+              "a raw-written state struct has padding or changed: write it field by field");
+}  // namespace
+
 void Engine::save_state(std::string& out) const {
   out.clear();
-  put(out, params_);
+  put_params(out, params_);
   put(out, box_);
   put(out, time_), put(out, step_), put(out, strain_);
   put(out, strain_since_build_), put(out, log_scale_since_build_), put(out, list_cutoff_max_);
@@ -889,7 +929,7 @@ Engine Engine::load_state(const std::string& in, const aging::Aging& aging) {
   Engine e;
   e.aging_ = aging;
   Reader r{in};
-  e.params_ = r.get<Params>();
+  e.params_ = get_params(r);
   e.box_ = r.get<LeesEdwardsBox>();
   e.time_ = r.get<double>(), e.step_ = r.get<std::int64_t>(), e.strain_ = r.get<double>();
   e.strain_since_build_ = r.get<double>(), e.log_scale_since_build_ = r.get<double>();
