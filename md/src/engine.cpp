@@ -2,6 +2,7 @@
 #include "md/engine.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "core/threads.hpp"
+#include "md/fast_log.hpp"
 #include "core/validate.hpp"
 
 #ifdef _OPENMP
@@ -200,7 +202,11 @@ void Engine::build_list(bool sort) {
           int cx = cxr % ncx;
           if (cx < 0) cx += ncx;
           const int c = cy * ncx + cx;
-          for (std::int32_t q = cell_start[c]; q < cell_start[c + 1]; ++q) {
+          std::int32_t q = cell_start[c];
+          const std::int32_t qend = cell_start[c + 1];
+          // sorted by cell, the members of a cell are consecutive indices: skip those <= i
+          if (sort) q = std::max(q, static_cast<std::int32_t>(i) + 1);
+          for (; q < qend; ++q) {
             const std::int32_t j = cell_members[q];
             if (static_cast<std::size_t>(j) <= i) continue;  // half list: j > i
             double dx = p_.x[j] - xi, dy = p_.y[j] - yi;
@@ -315,7 +321,7 @@ struct ForceArgs {
   double c, drag, v0, alpha, clock;
   const aging::Aging* aging;
   double g_const;  // G when the law is constant
-  aging::Logarithmic log_law;  // the logarithmic law, by its fast path (aging::Logarithmic::value_fast)
+  aging::Logarithmic log_law;  // the logarithmic law, evaluated in the pair kernel with md::fast_log
   double log_tau0;
   double lim2;  // (md.min_distance_ratio)^2: contacts below it are flagged
 };
@@ -333,6 +339,8 @@ constexpr int kLanes = 4;  // explicit partial sums: the order is fixed by the s
 
 struct EntryBuffer {
   alignas(64) double dx[kBuf], dy[kBuf], pb[kBuf];
+  alignas(64) double age[kBuf], gv[kBuf];  // the logarithmic law: ages, then G of the blend zone
+  alignas(64) std::int32_t zone[kBuf];     // entries in the blend zone (pb != 0), in order
   alignas(64) double t[9][kBuf];  // stress terms per entry: int xx, xy, yy; diss xx, xy, yx, yy;
                                   // (d/S)^2 of contacts (1 otherwise), for the overlap check;
                                   // 1 for a contact (their count)
@@ -343,12 +351,17 @@ struct Geometry {
   double lx, ly, hlx, hly, off, jump, c;
   double alpha, blend;  // aging blend: pb = blend (1 - u^2) / (w d) inside alpha S < d < S, blend = 1.5 V0
   double lim2;          // (md.min_distance_ratio)^2
+  double g0;            // kG 1: the constant G; kG 3: g0 of the logarithmic law
+  double tau0, log_tau0;  // kG 3: G = g0 + (log(tau0 + age) - log_tau0), log by md::fast_log
 };
 
-// kAttract: compute the aging blend factor pb (skipped when the attraction is off: it costs two
-// divisions per entry). The overlap check needs no division either: t[7] is 0 for a contact
-// with d < lim S (lim = md.min_distance_ratio), else 1; the exact ratio is computed only then.
-template <bool kAttract, bool kStress>
+// kG: the aging attraction. 0: none (the blend factor pb, two divisions per entry, is not
+// computed); 1: constant G, added here for every entry, branch free (entries outside the blend
+// zone have pb = 0 and add a zero force); 2: any law, through pb, dx, dy stored for the scalar
+// loop of force_range; 3: the logarithmic law, the same and the ages, for log_zone (below). The overlap check needs no division either: t[7] is
+// 0 for a contact with d < lim S (lim = md.min_distance_ratio), else 1; the exact ratio is
+// computed only then.
+template <int kG, bool kStress>
 inline __attribute__((always_inline)) void entry_math_body(
     int m, const Geometry& g, const std::int32_t* __restrict own, const std::int32_t* __restrict nbr,
     const double* __restrict x, const double* __restrict y, const double* __restrict vx,
@@ -377,21 +390,33 @@ inline __attribute__((always_inline)) void entry_math_body(
     const double cm = touch * g.c;                    // ContactDashpot
     const double fxd = cm * (vx[j] + jv - vx[i]), fyd = cm * (vy[j] - vy[i]);
     // AgingWell blend zone factor (to be multiplied by G): V_ag'(d)/d
-    if constexpr (kAttract) {
+    double pb = 0.0;
+    if constexpr (kG != 0) {
       const double w = one_m_alpha * sij;
       const double u = (one_p_alpha * sij - 2.0 * d) / w;
       const double inblend = (d > g.alpha * sij ? 1.0 : 0.0) * touch;
-      B.pb[q] = inblend * (g.blend * (1.0 - u * u) / (w * d));
+      pb = inblend * (g.blend * (1.0 - u * u) / (w * d));
     }
-    B.dx[q] = dx, B.dy[q] = dy, B.t[8][q] = touch;
     // contact clock: started when the contact forms, reset (kOpen) when it opens
     const double f0 = formed[q];
-    formed[q] = touch != 0.0 ? (f0 == kOpen ? clock : f0) : kOpen;
+    const double f1 = touch != 0.0 ? (f0 == kOpen ? clock : f0) : kOpen;
+    formed[q] = f1;
     const double fxc = fr * dx, fyc = fr * dy;
-    pfx[q] = fxc + fxd;
-    pfy[q] = fyc + fyd;
+    double px = fxc + fxd, py = fyc + fyd;
+    double fxa = 0.0, fya = 0.0;  // the aging attraction G V_ag'(d)/d (dx, dy)
+    if constexpr (kG == 1) {
+      const double fa = g.g0 * pb;
+      fxa = fa * dx, fya = fa * dy;
+      px += fxa, py += fya;
+    } else if constexpr (kG >= 2) {
+      B.pb[q] = pb, B.dx[q] = dx, B.dy[q] = dy;
+      if constexpr (kG == 3) B.age[q] = clock - f1;  // -inf where not in contact (never read)
+    }
+    pfx[q] = px;
+    pfy[q] = py;
+    B.t[8][q] = touch;
     if constexpr (kStress) {
-      B.t[0][q] = fxc * dx, B.t[1][q] = fxc * dy, B.t[2][q] = fyc * dy;
+      B.t[0][q] = fxc * dx + fxa * dx, B.t[1][q] = fxc * dy + fxa * dy, B.t[2][q] = fyc * dy + fya * dy;
       B.t[3][q] = fxd * dx, B.t[4][q] = fxd * dy, B.t[5][q] = fyd * dx, B.t[6][q] = fyd * dy;
     }
     B.t[7][q] = r2 < lim2 * (sij * sij) ? 0.0 : 1.0;  // lim < 1: only contacts can be flagged
@@ -425,19 +450,39 @@ inline __attribute__((always_inline)) void entry_math_body(
 #endif
 // One runtime-dispatched (AVX2 / default) entry point per instantiation of the pair kernel:
 // target_clones is applied to these plain functions, not to the template itself.
-#define MD_ENTRY_MATH(name, kAttract, kStress)                                                   \
+#define MD_ENTRY_MATH(name, kG, kStress)                                                         \
   MD_CLONES void name(int m, const Geometry& g, const std::int32_t* __restrict own,             \
       const std::int32_t* __restrict nbr, const double* __restrict x, const double* __restrict y, \
       const double* __restrict vx, const double* __restrict vy, const double* __restrict r,     \
       EntryBuffer& __restrict B, double* __restrict pfx, double* __restrict pfy,                \
       double* __restrict formed, double clock, double* __restrict sums) {                       \
-    entry_math_body<kAttract, kStress>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed,    \
-                                       clock, sums);                                            \
+    entry_math_body<kG, kStress>(m, g, own, nbr, x, y, vx, vy, r, B, pfx, pfy, formed, clock,   \
+                                 sums);                                                         \
   }
-MD_ENTRY_MATH(entry_math_attract, true, true)
-MD_ENTRY_MATH(entry_math_attract_nostress, true, false)
-MD_ENTRY_MATH(entry_math_plain, false, true)
-MD_ENTRY_MATH(entry_math_plain_nostress, false, false)
+MD_ENTRY_MATH(entry_math_plain, 0, true)
+MD_ENTRY_MATH(entry_math_plain_nostress, 0, false)
+MD_ENTRY_MATH(entry_math_const, 1, true)
+MD_ENTRY_MATH(entry_math_const_nostress, 1, false)
+MD_ENTRY_MATH(entry_math_law, 2, true)
+MD_ENTRY_MATH(entry_math_law_nostress, 2, false)
+MD_ENTRY_MATH(entry_math_log, 3, true)
+MD_ENTRY_MATH(entry_math_log_nostress, 3, false)
+
+// The logarithmic law for the entries of the blend zone (about a quarter of the entries of an
+// aged packing): their indices gathered without a branch, then G = g0 + (log(tau0 + age) -
+// log tau0) for each, by md::fast_log in a loop that vectorises (AVX2 clone; the same bits on
+// both). Returns the number of zone entries (B.zone[0..k), B.gv[0..k)).
+MD_CLONES int log_zone(int m, const Geometry& g, EntryBuffer& __restrict B) {
+  int k = 0;
+  for (int q = 0; q < m; ++q) {
+    B.zone[k] = q;
+    k += B.pb[q] > 0.0 ? 1 : 0;  // pb >= 0; one comparison, no NaN test
+  }
+  for (int j = 0; j < k; ++j) B.gv[j] = B.age[B.zone[j]];  // gathered first: the log loop then
+  const double g0 = g.g0, tau0 = g.tau0, lt0 = g.log_tau0;  // reads contiguous data and vectorises
+  for (int j = 0; j < k; ++j) B.gv[j] = g0 + (fast_log(tau0 + B.gv[j]) - lt0);
+  return k;
+}
 #undef MD_ENTRY_MATH
 #undef MD_CLONES
 
@@ -446,7 +491,8 @@ MD_ENTRY_MATH(entry_math_plain_nostress, false, false)
 template <int kAging, bool kStress>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
 void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
   const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
-                     a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2};
+                     a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2,
+                     kAging == 1 ? a.g_const : a.log_law.g0, a.log_law.tau0, a.log_tau0};
   const double hly = geo.hly, rate = a.box.rate;
   const double clock = a.clock;
   const std::int32_t* __restrict start = a.start;
@@ -467,23 +513,29 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
     }
     const std::size_t iend = i;
     const int m = start[iend] - e0;
-    (kAging > 0 ? (kStress ? entry_math_attract : entry_math_attract_nostress)
-                : (kStress ? entry_math_plain : entry_math_plain_nostress))(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
-               clock, sums);
-    // the aging attraction G(tau) V_ag' in its blend zone, for the few entries inside it
-    if constexpr (kAging > 0) {
+    constexpr auto kernel = kAging == 0 ? (kStress ? entry_math_plain : entry_math_plain_nostress)
+                          : kAging == 1 ? (kStress ? entry_math_const : entry_math_const_nostress)
+                          : kAging == 2 ? (kStress ? entry_math_law : entry_math_law_nostress)
+                                        : (kStress ? entry_math_log : entry_math_log_nostress);
+    kernel(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
+           clock, sums);
+    // the logarithmic law: G(tau) V_ag' for the blend-zone entries, in order
+    if constexpr (kAging == 3) {
+      const int k = log_zone(m, geo, B);
+      for (int j = 0; j < k; ++j) {
+        const int q = B.zone[j];
+        const double fr = B.gv[j] * B.pb[q], dx = B.dx[q], dy = B.dy[q];
+        const double fx = fr * dx, fy = fr * dy;
+        pfx[e0 + q] += fx;
+        pfy[e0 + q] += fy;
+        if constexpr (kStress) ag[0] += fx * dx, ag[1] += fx * dy, ag[2] += fy * dy;
+      }
+    }
+    // any other aging law: G(tau) V_ag' in its blend zone, for the entries inside it, in order
+    if constexpr (kAging == 2) {
       for (int q = 0; q < m; ++q) {
         if (B.pb[q] == 0.0) continue;
-        double g;
-        if constexpr (kAging == 1) {
-          g = a.g_const;
-        } else {
-          const double age = clock - formed[e0 + q];
-          if constexpr (kAging == 3)
-            g = a.log_law.value_fast(age, a.log_tau0);
-          else
-            g = a.aging->value(age);
-        }
+        const double g = a.aging->value(clock - formed[e0 + q]);
         const double fr = g * B.pb[q], dx = B.dx[q], dy = B.dy[q];
         const double fx = fr * dx, fy = fr * dy;
         pfx[e0 + q] += fx;
@@ -544,7 +596,7 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
     f.a.g_const = aging_.value(0.0);
     f.mode = f.a.g_const == 0.0 ? 0 : 1;
   } else if (const auto* l = std::get_if<aging::Logarithmic>(&aging_.law)) {
-    f.a.log_law = *l, f.a.log_tau0 = std::log(l->tau0);
+    f.a.log_law = *l, f.a.log_tau0 = fast_log(l->tau0);  // so that G(0) = g0 exactly
     f.mode = 3;
   }
   f.half = 0.5 * params_.dt;
