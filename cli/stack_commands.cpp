@@ -162,13 +162,24 @@ void run_stop(const RunOptions& opt) {
     tr.commit();
     write_profile(out / ("stop_profile_" + tag + ".csv"), r.frame_t, r.profile);
     core::CsvWriter ev(out / ("aftershocks_" + tag + ".csv"),
-                       {"event", "t_start", "t_end", "crossings", "layers", "first_layer", "sigma_start", "sigma_end"});
+                       {"event", "t_start", "t_end", "crossings", "layers", "first_layer", "sigma_start", "sigma_end",
+                        "drop"});
     for (std::size_t k = 0; k < r.events.size(); ++k) {
       const auto& e = r.events[k];
       ev.row({double(k), e.t_start, e.t_end, double(e.crossings), double(e.layers), double(e.first_layer),
-              e.sigma_start, e.sigma_end});
+              e.sigma_start, e.sigma_end, e.drop});
     }
     ev.commit();
+    core::CsvWriter al(out / ("events_" + tag + ".csv"),
+                       {"event", "t_start", "t_end", "crossings", "layers", "first_layer", "sigma_start", "sigma_end",
+                        "drop", "rate_before", "margin_before", "aftershock"});
+    for (std::size_t k = 0; k < r.all_events.size(); ++k) {
+      const auto& e = r.all_events[k];
+      al.row({double(k), e.t_start, e.t_end, double(e.crossings), double(e.layers), double(e.first_layer),
+              e.sigma_start, e.sigma_end, e.drop, e.rate_before, std::isfinite(e.margin_before) ? e.margin_before : -1.0,
+              e.aftershock ? 1.0 : 0.0});
+    }
+    al.commit();
     int crossings = 0;
     for (const auto& e : r.events) crossings += e.crossings;
     info.result(tag, {{"aftershocks", r.events.size()},

@@ -31,9 +31,10 @@ double largest_drop(const std::vector<double>& s) {
   return best;
 }
 
-std::vector<double> slip_rates(const std::vector<double>& x1, const std::vector<double>& x0, double dt) {
-  std::vector<double> r(x1.size());
-  for (std::size_t i = 0; i < x1.size(); ++i) r[i] = (x1[i] - x0[i]) / dt;
+// Slip rates of the n layers (the first n components of the state; the ages follow with age states).
+std::vector<double> slip_rates(const std::vector<double>& x1, const std::vector<double>& x0, double dt, int n) {
+  std::vector<double> r(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < r.size(); ++i) r[i] = (x1[i] - x0[i]) / dt;
   return r;
 }
 
@@ -124,7 +125,7 @@ RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
     while (next_frame <= nf && t0 + dfr * next_frame <= ts * (1 + 1e-15)) {
       const double tf = next_frame == nf ? t1 : t0 + dfr * next_frame;
       integ->advance_to(tf);
-      auto r = slip_rates(integ->x(), x_frame, dfr);
+      auto r = slip_rates(integ->x(), x_frame, dfr, model.size());
       x_frame = integ->x();
       window.push_back(r);
       if (int(window.size()) > p.band_window) window.erase(window.begin());
@@ -141,7 +142,7 @@ RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
     res.sigma.push_back(model.sigma(ts, integ->x().data()));
     if (core::stop_requested()) throw core::Error("stack run: interrupted");
   }
-  res.mean_profile = slip_rates(integ->x(), x_start, t1 - t0);
+  res.mean_profile = slip_rates(integ->x(), x_start, t1 - t0, model.size());
   res.band = detect_band(res.mean_profile, p.band_threshold, p.band_threshold * p.rate);
   std::size_t used = 0;
   for (std::size_t f = std::size_t(p.band_window) - 1; f < res.frame_bands.size(); ++f) {
@@ -292,7 +293,7 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
   integ->advance_to(0.8 * ts);
   const auto x08 = integ->x();
   integ->advance_to(ts);
-  res.band_at_stop = detect_band(slip_rates(integ->x(), x08, 0.2 * ts), band_threshold, band_threshold * p.rate);
+  res.band_at_stop = detect_band(slip_rates(integ->x(), x08, 0.2 * ts, model.size()), band_threshold, band_threshold * p.rate);
   model.set_rate(ts, 0.0);
   if (freeze) model.freeze_aging(ts);
   integ->restart();
@@ -305,7 +306,8 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
   integ->on_cross = [&](const Crossing& c) {
     hits.push_back({c.t - ts, c.layer, model.sigma(c.t, integ->x().data())});
   };
-  std::vector<double> xf = integ->x(), v(xf.size());
+  std::vector<double> xf = integ->x();
+  std::vector<double> v(static_cast<std::size_t>(model.size()));
   const double dfr = p.wait / p.frames;
   int next_frame = 1;
   for (int k = 0; k < p.samples; ++k) {
@@ -313,7 +315,7 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
     while (next_frame <= p.frames && ts + dfr * next_frame <= tk * (1 + 1e-15)) {
       const double tf = ts + dfr * next_frame;
       integ->advance_to(tf);
-      res.profile.push_back(slip_rates(integ->x(), xf, dfr));
+      res.profile.push_back(slip_rates(integ->x(), xf, dfr, model.size()));
       res.frame_t.push_back(tf - ts);
       xf = integ->x();
       ++next_frame;
@@ -328,12 +330,13 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
     res.margin.push_back(static_margin(model, tk));
     if (core::stop_requested()) throw core::Error("stack stop: interrupted");
   }
-  // group the crossings into events (gaps > event_gap). An event is an aftershock when the
-  // stack was at rest for the event_gap before it: at every sample there, every slip rate was
-  // below rest_rate and the stack was statically stable (margin > 1: the equilibrium of the
-  // current wells and depths holds every layer inside its well). From such a state nothing moves
-  // without aging (frozen: G, wells and U fixed); the others are the run-out of the slip under
-  // way at the stop (the relaxation).
+  // group the crossings into events (gaps > event_gap). An event is an aftershock when the stack
+  // came to rest after the previous event (or after the stop) and then stayed without crossings
+  // for at least event_gap before it. At rest means, at one sample at least: every slip rate below
+  // rest_rate and the stack statically stable (margin > 1: the equilibrium of the current wells and
+  // depths holds every layer inside its well). With frozen clocks G, the wells and U are then
+  // fixed, the energy is convex, and nothing can move any more; what moves after that, moves
+  // because of aging. The other events run out the drive's motion (the relaxation).
   std::vector<SlipEvent> all;
   std::set<int> layers;
   for (std::size_t i = 0; i < hits.size(); ++i) {
@@ -353,14 +356,30 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
     layers.insert(hits[i].layer);
   }
   if (!all.empty()) all.back().layers = int(layers.size());
-  for (const auto& e : all) {
-    bool rest = e.t_start > p.event_gap;
-    for (std::size_t k = 0; k < res.t.size() && res.t[k] < e.t_start; ++k)
-      if (res.t[k] >= e.t_start - p.event_gap && (res.max_rate[k] >= p.rest_rate || !(res.margin[k] > 1.0)))
-        rest = false;
+  double prev_end = 0.0;
+  bool after_first = false;
+  for (auto& e : all) {
+    const bool quiet = e.t_start - prev_end > p.event_gap;
+    bool rested = false;
+    e.margin_before = std::numeric_limits<double>::infinity();
+    double s_low = e.sigma_end;
+    for (std::size_t k = 0; k < res.t.size() && res.t[k] <= e.t_end + 1e-12; ++k) {
+      if (res.t[k] >= e.t_start) s_low = std::min(s_low, res.sigma[k]);
+      if (res.t[k] >= e.t_start || res.t[k] <= prev_end) continue;
+      if (res.max_rate[k] < p.rest_rate && res.margin[k] > 1.0) rested = true;
+      if (res.t[k] < e.t_start - p.event_gap) continue;
+      e.rate_before = std::max(e.rate_before, res.max_rate[k]);
+      e.margin_before = std::min(e.margin_before, res.margin[k]);
+    }
+    const bool rest = quiet && rested;
+    prev_end = e.t_end;
+    e.drop = e.sigma_start - s_low;
+    e.aftershock = rest;
+    res.all_events.push_back(e);
     if (rest) {
       res.events.push_back(e);
-    } else {
+      after_first = true;
+    } else if (!after_first) {
       res.relaxation.crossings += e.crossings;
       res.relaxation.t_end = e.t_end;
       res.relaxation.layers = std::max(res.relaxation.layers, e.layers);

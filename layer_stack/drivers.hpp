@@ -138,6 +138,10 @@ struct SlipEvent {
   double t_start = 0.0, t_end = 0.0;   //!< times since the stop
   int crossings = 0, layers = 0, first_layer = 0;
   double sigma_start = 0.0, sigma_end = 0.0;
+  double drop = 0.0;                   //!< sigma_start - (lowest sampled sigma during the event, or sigma_end)
+  double rate_before = 0.0;            //!< largest slip rate sampled in the event_gap before it
+  double margin_before = 0.0;          //!< smallest static margin sampled in the event_gap before it
+  bool aftershock = false;             //!< from rest (see stop_protocol)
 };
 
 struct StopResult {
@@ -150,6 +154,7 @@ struct StopResult {
   std::vector<double> margin;                 //!< static_margin at each sample
   SlipEvent relaxation;                       //!< the slips that run out the drive's motion (crossings, last time)
   std::vector<SlipEvent> events;              //!< aftershocks: slips that start from rest
+  std::vector<SlipEvent> all_events;          //!< every slip event after the stop (aftershock or not)
   Band band_at_stop;                          //!< band of the last fifth of the drive
 };
 

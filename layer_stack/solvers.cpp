@@ -29,7 +29,8 @@ std::string num(double v) {
 // The dense reference hands tier 1 the full N x N Jacobian instead (dense LU, O(N^3) per setup).
 class Cvode final : public Integrator {
  public:
-  Cvode(LayerStack& model, const SolverParams& p, bool structured) : Integrator(model), n_(model.size()) {
+  Cvode(LayerStack& model, const SolverParams& p, bool structured)
+      : Integrator(model), n_(model.size()), m_(model.state_size()) {
     pt::CvodeIntegrator::Options o;
     o.bdf = true;
     o.rtol = p.rtol;
@@ -44,12 +45,26 @@ class Cvode final : public Integrator {
     if (structured) {
       slopes_.assign(std::size_t(n_), 0.0);
       mr_.assign(std::size_t(n_), 0.0);
+      dage_.assign(std::size_t(n_), 0.0);
+      rage_.assign(std::size_t(n_), 0.0);
       o.linear_solver.setup = [this](double t, const double* y, double gamma) {
         model_.force_slopes(t, y, slopes_.data());
         model_.factor_newton(gamma, slopes_.data(), newton_);  // throws core::Error if singular
+        gamma_ = gamma;
+        if (m_ > n_) model_.age_slopes(t, y, dage_.data(), rage_.data());
       };
       o.linear_solver.solve = [this](const double* b, double* x) {
         model_.apply_mobility_matrix(b, mr_.data());
+        if (m_ > n_) {
+          // Age states: the Newton matrix is block upper triangular. It keeps the x block, the
+          // force's dependence on the ages (dF_i/dtau_i) and d(d tau_i/dt)/dtau_i = -r_i; it omits
+          // d(d tau_i/dt)/dx (the ages' dependence on the neighbours' slip rates): modified Newton.
+          for (int i = 0; i < n_; ++i) {
+            const double zt = b[n_ + i] / (1.0 + gamma_ * rage_[std::size_t(i)]);
+            x[n_ + i] = zt;
+            mr_[std::size_t(i)] += gamma_ * dage_[std::size_t(i)] * zt;
+          }
+        }
         newton_.solve(mr_.data(), x);
         return 0;
       };
@@ -57,7 +72,7 @@ class Cvode final : public Integrator {
       jac = [this](double t, const double* y, double* J) { model_.dense_jacobian(t, y, J); };
     }
     cv_ = std::make_unique<pt::CvodeIntegrator>(
-        n_, 2 * n_, [this](double t, const double* y, double* yd) { model_.velocity(t, y, yd); },
+        m_, 2 * n_, [this](double t, const double* y, double* yd) { model_.rhs(t, y, yd); },
         [this](double, const double* y, double* g) { model_.edge_roots(y, g); }, std::move(jac), o);
     cv_->reinit(0.0, x_.data());
   }
@@ -71,16 +86,17 @@ class Cvode final : public Integrator {
         const auto& w = model_.layer(i).well();
         if (found[std::size_t(2 * i)] > 0) {
           x_[std::size_t(i)] = w.right;
-          model_.cross(i, +1, t_);
+          model_.cross(i, +1, t_, x_.data());
           report(i, +1, t_);
         } else if (found[std::size_t(2 * i + 1)] < 0) {
           x_[std::size_t(i)] = w.left;
-          model_.cross(i, -1, t_);
+          model_.cross(i, -1, t_, x_.data());
           report(i, -1, t_);
         }
       }
       restart();
     }
+    model_.sync_ages(t_, x_.data());
   }
   void restart() override {
     cv_->reinit(t_, x_.data());
@@ -89,9 +105,10 @@ class Cvode final : public Integrator {
   SolverStats stats() const override { return {cv_->steps(), cv_->rhs_evals(), restarts_}; }
 
  private:
-  int n_;
+  int n_, m_;  // layers, state size (n_ or 2 n_ with age states)
   std::unique_ptr<pt::CvodeIntegrator> cv_;
-  std::vector<double> slopes_, mr_;
+  std::vector<double> slopes_, mr_, dage_, rage_;
+  double gamma_ = 0.0;
   PeriodicTridiagonal newton_;
   std::int64_t restarts_ = 0;
 };
@@ -102,6 +119,8 @@ class ImplicitEuler final : public Integrator {
   ImplicitEuler(LayerStack& model, const SolverParams& p) : Integrator(model), n_(model.size()), dt_(p.dt) {
     f_.assign(std::size_t(n_), 0.0);
     s_.assign(std::size_t(n_), 0.0);
+    d_.assign(std::size_t(n_), 0.0);
+    r_.assign(std::size_t(n_), 0.0);
   }
 
   void advance_to(double tout) override {
@@ -117,6 +136,18 @@ class ImplicitEuler final : public Integrator {
  private:
   void step(double h) {
     const double t1 = t_ + h;
+    const bool ages = model_.age_states();
+    const bool running = model_.clocks_run(t1);
+    if (ages) {
+      // ages first, implicit in tau with the neighbours' rates r_i of the step's start:
+      // tau1 = (tau0 + h) / (1 + h r_i); then x by the linearly implicit step with G(tau1)
+      model_.age_slopes(t1, x_.data(), d_.data(), r_.data());
+      if (running)
+        for (int i = 0; i < n_; ++i) {
+          double& tau = x_[std::size_t(n_ + i)];
+          tau = (tau + h) / (1.0 + h * r_[std::size_t(i)]);
+        }
+    }
     model_.forces(t1, x_.data(), f_.data());
     model_.force_slopes(t1, x_.data(), s_.data());
     model_.factor_newton(h, s_.data(), newton_);
@@ -142,16 +173,17 @@ class ImplicitEuler final : public Integrator {
         }
         const double theta = dx != 0.0 ? std::clamp((edge - x0) / dx, 0.0, 1.0) : 1.0;
         const double tc = t_ + theta * h;
-        model_.cross(i, dir, tc);
+        model_.cross(i, dir, tc, ages ? x_.data() : nullptr, running ? (1.0 - theta) * h : 0.0);
         report(i, dir, tc);
       }
     }
     t_ = t1;
+    model_.sync_ages(t_, x_.data());
   }
 
   int n_;
   double dt_;
-  std::vector<double> f_, s_;
+  std::vector<double> f_, s_, d_, r_;
   PeriodicTridiagonal newton_;
   SolverStats stats_;
 };

@@ -1,6 +1,7 @@
 // layer_stack/stack.cpp -- the coupled interfaces: stress, forces, mobility, crossings.
 #include "layer_stack/stack.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -36,6 +37,12 @@ void StackParams::validate(const std::string& p) const {
     throw core::Error(p + "initial_age = " + num(initial_age) + " is out of range: must be >= 0");
   if (!(rejuvenation >= 0 && rejuvenation <= 1))
     throw core::Error(p + "rejuvenation = " + num(rejuvenation) + " is out of range: must be in [0, 1]");
+  if (!std::isfinite(creep_rejuvenation) || creep_rejuvenation < 0)
+    throw core::Error(p + "creep_rejuvenation = " + num(creep_rejuvenation) + " is out of range: must be >= 0");
+  if (!std::isfinite(creep_self) || creep_self < 0)
+    throw core::Error(p + "creep_self = " + num(creep_self) + " is out of range: must be >= 0");
+  if (!std::isfinite(creep_eps) || !(creep_eps > 0))
+    throw core::Error(p + "creep_eps = " + num(creep_eps) + " is out of range: must be > 0");
   if (coupling_kind == CouplingKind::rejuvenation && coupling > 1)
     throw core::Error(p + "coupling = " + num(coupling) +
                       " is out of range: the rejuvenation strength must be in [0, 1]");
@@ -44,7 +51,9 @@ void StackParams::validate(const std::string& p) const {
 LayerStack::LayerStack(const StackParams& params, double rate, const core::RandomStream& root)
     : params_(params), n_(params.layers), k0_(params.interface.k0), rate_(rate),
       eta_(params.coupling_kind == CouplingKind::viscous ? params.coupling : 0.0),
-      rejuv_(params.coupling_kind == CouplingKind::rejuvenation ? params.coupling : params.rejuvenation) {
+      rejuv_(params.coupling_kind == CouplingKind::rejuvenation ? params.coupling : params.rejuvenation),
+      creep_b_(params.creep_rejuvenation), creep_self_(params.creep_self), creep_eps_(params.creep_eps),
+      age_states_(params.creep_rejuvenation > 0 || params.creep_self > 0 || params.age_states) {
   if (!(rate >= 0) || !std::isfinite(rate))
     throw core::Error("stack rate gdot = " + num(rate) + " is out of range: must be >= 0");
   layers_.reserve(std::size_t(n_));
@@ -54,7 +63,33 @@ LayerStack::LayerStack(const StackParams& params, double rate, const core::Rando
     for (auto& l : layers_) l.place(0, -params.initial_age);
   mdiag_.assign(std::size_t(n_), 1.0 + 2.0 * eta_);
   mobility_.factor(n_, mdiag_.data(), eta_, 0.0);
-  tmp_.assign(std::size_t(n_), 0.0);
+  tmp_.assign(std::size_t(2 * n_), 0.0);
+}
+
+std::vector<double> LayerStack::initial_state() const {
+  std::vector<double> y(std::size_t(state_size()), 0.0);
+  if (age_states_)
+    for (int i = 0; i < n_; ++i) y[std::size_t(n_ + i)] = params_.initial_age;
+  return y;
+}
+
+double LayerStack::g_state(int i, double tau) const {
+  const auto& a = layers_[std::size_t(i)].aging();
+  return a.value(a.frozen ? 0.0 : tau);
+}
+
+double LayerStack::age_of(int i, double t, const double* y) const {
+  if (age_states_) return y[n_ + i];
+  return clock(t) - layers_[std::size_t(i)].t_entry();
+}
+
+void LayerStack::sync_ages(double t, const double* y) {
+  if (!age_states_) return;
+  const double tc = clock(t);
+  for (int i = 0; i < n_; ++i) {
+    auto& l = layers_[std::size_t(i)];
+    l.place(l.index(), tc - y[n_ + i]);
+  }
 }
 
 void LayerStack::set_rate(double t, double rate) {
@@ -73,6 +108,14 @@ double LayerStack::sigma(double t, const double* x) const {
 
 void LayerStack::forces(double t, const double* x, double* f) const {
   const double s = sigma(t, x);
+  if (age_states_) {
+    // G from the age states, through tier 1's landscape (the same force law as Interface::force)
+    for (int i = 0; i < n_; ++i) {
+      const auto& l = layers_[std::size_t(i)];
+      f[i] = l.landscape().force(l.well(), x[i], g_state(i, x[n_ + i])) + s;
+    }
+    return;
+  }
   const double tc = clock(t);
   for (int i = 0; i < n_; ++i) f[i] = layers_[std::size_t(i)].force(tc, x[i]) + s;
 }
@@ -82,9 +125,51 @@ void LayerStack::velocity(double t, const double* x, double* v) const {
   if (eta_ != 0.0 && n_ > 1) mobility_.solve(v, v);
 }
 
+void LayerStack::rejuvenation_rates(const double* v, double* r) const {
+  auto mag = [this](double u) { return std::sqrt(u * u + creep_eps_ * creep_eps_) - creep_eps_; };
+  for (int i = 0; i < n_; ++i) {
+    double s = creep_self_ * mag(v[i]);
+    if (n_ > 1) s += creep_b_ * (mag(v[(i + n_ - 1) % n_]) + mag(v[(i + 1) % n_]));
+    r[i] = s;
+  }
+}
+
+void LayerStack::rhs(double t, const double* y, double* ydot) const {
+  velocity(t, y, ydot);
+  if (!age_states_) return;
+  double* a = ydot + n_;
+  if (!(t < t_freeze_)) {
+    for (int i = 0; i < n_; ++i) a[i] = 0.0;
+    return;
+  }
+  rejuvenation_rates(ydot, a);
+  for (int i = 0; i < n_; ++i) a[i] = 1.0 - y[n_ + i] * a[i];
+}
+
 void LayerStack::force_slopes(double t, const double* x, double* s) const {
+  if (age_states_) {
+    for (int i = 0; i < n_; ++i) {
+      const auto& l = layers_[std::size_t(i)];
+      s[i] = -l.landscape().curvature(l.well(), x[i], g_state(i, x[n_ + i]));
+    }
+    return;
+  }
   const double tc = clock(t);
   for (int i = 0; i < n_; ++i) s[i] = -layers_[std::size_t(i)].curvature(tc, x[i]);
+}
+
+void LayerStack::age_slopes(double t, const double* y, double* d, double* r) const {
+  // F_i is linear in G: dF_i/dtau_i = G'(tau_i) F_i|_{G = 1}
+  const bool running = t < t_freeze_;
+  for (int i = 0; i < n_; ++i) {
+    const auto& l = layers_[std::size_t(i)];
+    const double gp = (running && !l.aging().frozen) ? l.aging().derivative(y[n_ + i]) : 0.0;
+    d[i] = gp * l.landscape().force(l.well(), y[i], 1.0);
+    r[i] = 0.0;
+  }
+  if (!running || (creep_b_ == 0.0 && creep_self_ == 0.0)) return;
+  velocity(t, y, tmp_.data());
+  rejuvenation_rates(tmp_.data(), r);
 }
 
 void LayerStack::factor_newton(double gamma, const double* s, PeriodicTridiagonal& solver) const {
@@ -101,6 +186,25 @@ void LayerStack::apply_mobility_matrix(const double* r, double* y) const {
 }
 
 void LayerStack::dense_jacobian(double t, const double* x, double* jac) const {
+  if (age_states_) {
+    // the complete Jacobian of the 2N-state rhs by central differences (the reference: it keeps
+    // the terms the structured Newton matrix omits, d(d tau/dt)/dx through the neighbours' rates)
+    const int m = 2 * n_;
+    std::vector<double> y(x, x + m);
+    std::vector<double> fp(static_cast<std::size_t>(m)), fm(static_cast<std::size_t>(m));
+    for (int j = 0; j < m; ++j) {
+      const double h = 1e-7 * std::max(1.0, std::abs(y[std::size_t(j)]));
+      const double y0 = y[std::size_t(j)];
+      y[std::size_t(j)] = y0 + h;
+      rhs(t, y.data(), fp.data());
+      y[std::size_t(j)] = y0 - h;
+      rhs(t, y.data(), fm.data());
+      y[std::size_t(j)] = y0;
+      for (int i = 0; i < m; ++i)
+        jac[std::size_t(i) + std::size_t(m) * std::size_t(j)] = (fp[std::size_t(i)] - fm[std::size_t(i)]) / (2 * h);
+    }
+    return;
+  }
   // J = M^{-1} (diag(s) - (k0/N) 1 1^T), column j = M^{-1} (s_j e_j - k0/N 1).
   std::vector<double> s(static_cast<std::size_t>(n_)), col(static_cast<std::size_t>(n_));
   force_slopes(t, x, s.data());
@@ -116,10 +220,20 @@ void LayerStack::edge_roots(const double* x, double* r) const {
   for (int i = 0; i < n_; ++i) layers_[std::size_t(i)].edge_roots(x[i], r + 2 * i);
 }
 
-void LayerStack::cross(int i, int direction, double t) {
+void LayerStack::cross(int i, int direction, double t, double* y, double age_after) {
   const double tc = clock(t);
   layers_[std::size_t(i)].enter(direction, tc);
   ++crossings_;
+  if (age_states_) {
+    if (!y) throw core::Error("LayerStack::cross: the state is needed when the ages are states");
+    y[n_ + i] = age_after;
+    if (rejuv_ > 0 && n_ > 1) {
+      y[n_ + (i + n_ - 1) % n_] *= 1.0 - rejuv_;
+      if (n_ > 2) y[n_ + (i + 1) % n_] *= 1.0 - rejuv_;
+    }
+    sync_ages(t, y);
+    return;
+  }
   if (rejuv_ > 0 && n_ > 1) {
     const double keep = 1.0 - rejuv_;
     for (int j : {(i + n_ - 1) % n_, (i + 1) % n_}) {
@@ -141,6 +255,11 @@ coupling_kind = "viscous"  # viscous: eta couples adjacent slip rates | rejuvena
 coupling = 3.0           # viscous: eta >= 0; rejuvenation: c in [0, 1] (age -> (1 - c) age); 0 = mean field
 rejuvenation = 0.0       # with viscous coupling: also rewind the neighbours' clocks at a crossing, age -> (1 - c) age, c in [0, 1]
 initial_age = 1000.0     # age of every well at t = 0, >= 0: 0 = fresh wells (tier 1's start), large = an aged sample
+creep_rejuvenation = 0.0 # b >= 0: slip of the neighbours rejuvenates a layer's age (slip-law-like state),
+                         # d tau_i/dt = 1 - b tau_i (|v_(i-1)| + |v_(i+1)|), tau_i = 0 at a new well; 0 = off
+creep_self = 0.0         # b_s >= 0: a layer's own slip rejuvenates its age (Dieterich's aging law),
+                         # adds - b_s tau_i |v_i| to d tau_i/dt; 0 = off
+creep_eps = 1e-6         # smoothing of |v| = sqrt(v^2 + eps^2) - eps in the creep rejuvenation, > 0
 # Per-interface PT parameters (tier 1's, same meaning as pt.*).
 k0 = 0.3                 # spring constant per interface, > 0
 delta_min = 0.5          # smallest well width, > 0
@@ -189,6 +308,9 @@ StackParams stack_from_config(const core::Config& cfg) {
   p.coupling = cfg.get_double("stack.coupling");
   p.initial_age = cfg.get_double("stack.initial_age");
   p.rejuvenation = cfg.get_double("stack.rejuvenation");
+  p.creep_rejuvenation = cfg.get_double("stack.creep_rejuvenation");
+  p.creep_self = cfg.get_double("stack.creep_self");
+  p.creep_eps = cfg.get_double("stack.creep_eps");
   p.interface.k0 = cfg.get_double("stack.k0");
   p.interface.landscape.delta_min = cfg.get_double("stack.delta_min");
   p.interface.landscape.delta_max = cfg.get_double("stack.delta_max");
