@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +16,7 @@
 #include "core/threads.hpp"
 #include "md/engine.hpp"
 #include "md/evaluators.hpp"
+#include "md/fast_log.hpp"
 #include "md/io.hpp"
 #include "md/protocols.hpp"
 
@@ -683,4 +687,53 @@ TEST(Engine, InlinedLogLawMatchesAgingLibrary) {
     worst = std::max(worst, std::abs(a.particles().fx[i] - b.particles().fx[i]));
   EXPECT_LT(worst, 1e-13);
   EXPECT_NE(a.last().interaction.xy, Engine(q, const_aging(0.0), pk.p, pk.box).last().interaction.xy);
+}
+
+// md::fast_log (the force pass's vectorisable logarithm) against std::log: within 1 ulp over the
+// whole normal range, exact at 1, and G(0) = g0 exactly in the engine (log_tau0 by fast_log).
+TEST(FastLog, WithinOneUlpOfStdLog) {
+  auto ulps = [](double a, double b) {
+    std::int64_t x, y;
+    std::memcpy(&x, &a, 8);
+    std::memcpy(&y, &b, 8);
+    return std::abs(x - y);
+  };
+  core::RandomStream rng(7);
+  std::int64_t worst = 0;
+  double worst_x = 0.0;
+  auto check = [&](double x) {
+    const std::int64_t u = ulps(fast_log(x), std::log(x));
+    if (u > worst) worst = u, worst_x = x;
+  };
+  for (int k = 0; k < 200000; ++k) check(std::exp(rng.uniform(-708.0, 709.0)));  // log-uniform
+  for (int k = 0; k < 200000; ++k) check(rng.uniform(0.5, 2.0));                 // near 1
+  for (int k = 0; k < 100000; ++k) check(30.0 + rng.uniform(0.0, 1e8));          // tau0 + age
+  for (double x : {std::numeric_limits<double>::min(), std::numeric_limits<double>::max(), 2.0, 0.5,
+                   std::sqrt(2.0), std::nextafter(std::sqrt(2.0), 2.0), std::nextafter(std::sqrt(2.0), 1.0),
+                   std::nextafter(1.0, 2.0), std::nextafter(1.0, 0.0), 30.0, 1e8})
+    check(x);
+  EXPECT_LE(worst, 1) << "at x = " << worst_x;
+  EXPECT_EQ(fast_log(1.0), 0.0);
+}
+
+// The saved state is a function of the state alone (no indeterminate padding bytes): a state
+// loaded and saved again gives the same bytes, and so do two engines built the same way.
+TEST(Checkpoint, StateBytesAreDeterministic) {
+  core::set_threads(1);
+  const Packing& pk = packing200();
+  Params q;
+  q.barostat = Barostat::normal;
+  Engine a = start_shear(pk.p, pk.box, q, log_aging(), 0.01);
+  Engine b = start_shear(pk.p, pk.box, q, log_aging(), 0.01);
+  for (int s = 0; s < 50; ++s) a.step(), b.step();
+  std::string sa, sb, sc;
+  a.save_state(sa);
+  b.save_state(sb);
+  EXPECT_EQ(sa, sb);
+  Engine::load_state(sa, log_aging()).save_state(sc);
+  EXPECT_EQ(sa, sc);
+  EXPECT_EQ(Engine::load_state(sa, log_aging()).params().barostat, Barostat::normal);
+  std::string bad = sa;
+  bad[6 * 8] = 7;  // the barostat field
+  EXPECT_THROW(Engine::load_state(bad, log_aging()), core::Error);
 }
