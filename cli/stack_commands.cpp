@@ -1,4 +1,5 @@
 // cli/stack_commands.cpp -- the `agingshear stack` tools: run, flowcurve, stop, defaults.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -163,11 +164,11 @@ void run_stop(const RunOptions& opt) {
     write_profile(out / ("stop_profile_" + tag + ".csv"), r.frame_t, r.profile);
     core::CsvWriter ev(out / ("aftershocks_" + tag + ".csv"),
                        {"event", "t_start", "t_end", "crossings", "layers", "first_layer", "sigma_start", "sigma_end",
-                        "drop"});
+                        "drop", "rate_max"});
     for (std::size_t k = 0; k < r.events.size(); ++k) {
       const auto& e = r.events[k];
       ev.row({double(k), e.t_start, e.t_end, double(e.crossings), double(e.layers), double(e.first_layer),
-              e.sigma_start, e.sigma_end, e.drop});
+              e.sigma_start, e.sigma_end, e.drop, e.rate_max});
     }
     ev.commit();
     core::CsvWriter al(out / ("events_" + tag + ".csv"),
@@ -181,17 +182,26 @@ void run_stop(const RunOptions& opt) {
     }
     al.commit();
     int crossings = 0;
-    for (const auto& e : r.events) crossings += e.crossings;
+    double drop_max = 0.0, drop_sum = 0.0;
+    for (const auto& e : r.events) {
+      crossings += e.crossings;
+      drop_max = std::max(drop_max, e.drop);
+      drop_sum += e.drop;
+    }
     info.result(tag, {{"aftershocks", r.events.size()},
                       {"aftershock_crossings", crossings},
+                      {"aftershock_drop_max", drop_max},
+                      {"aftershock_drop_mean", r.events.empty() ? 0.0 : drop_sum / double(r.events.size())},
+                      {"t_rest", r.t_rest},
                       {"relaxation_crossings", r.relaxation.crossings},
                       {"relaxation_duration", r.relaxation.t_end},
                       {"sigma_at_stop", r.sigma.empty() ? 0.0 : r.sigma.front()},
                       {"sigma_at_end", r.sigma.empty() ? 0.0 : r.sigma.back()},
                       {"band_at_stop", band_json(r.band_at_stop)}});
-    core::info("stack stop (" + tag + "): " + std::to_string(r.events.size()) + " aftershocks (" +
-               std::to_string(crossings) + " crossings) after the relaxation (" + std::to_string(r.relaxation.crossings) +
-               " crossings over " + fmt(r.relaxation.t_end) + "); band at stop " +
+    core::info("stack stop (" + tag + "): " + std::to_string(r.events.size()) + " aftershocks (stress drops > " +
+               fmt(stp.aftershock_drop) + ", largest " + fmt(drop_max) + ", " + std::to_string(crossings) +
+               " crossings in them) after the relaxation (" + std::to_string(r.relaxation.crossings) +
+               " crossings, at rest from t = " + fmt(r.t_rest) + "); band at stop " +
                std::to_string(r.band_at_stop.width) + " layers");
   }
   info.result("t_stop", res[0].t_stop);

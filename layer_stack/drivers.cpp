@@ -65,6 +65,7 @@ void StopParams::validate(const std::string& p) const {
   require(wait > 0 && std::isfinite(wait), p + "stop_wait", wait, "must be > 0");
   require(event_gap > 0 && std::isfinite(event_gap), p + "event_gap", event_gap, "must be > 0");
   require(rest_rate > 0 && std::isfinite(rest_rate), p + "rest_rate", rest_rate, "must be > 0");
+  require(aftershock_drop > 0 && std::isfinite(aftershock_drop), p + "aftershock_drop", aftershock_drop, "must be > 0");
 }
 
 void sample_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem) {
@@ -330,13 +331,18 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
     res.margin.push_back(static_margin(model, tk));
     if (core::stop_requested()) throw core::Error("stack stop: interrupted");
   }
-  // group the crossings into events (gaps > event_gap). An event is an aftershock when the stack
-  // came to rest after the previous event (or after the stop) and then stayed without crossings
-  // for at least event_gap before it. At rest means, at one sample at least: every slip rate below
-  // rest_rate and the stack statically stable (margin > 1: the equilibrium of the current wells and
-  // depths holds every layer inside its well). With frozen clocks G, the wells and U are then
-  // fixed, the energy is convex, and nothing can move any more; what moves after that, moves
-  // because of aging. The other events run out the drive's motion (the relaxation).
+  // The relaxation runs out the drive's motion; it ends at the first sample at rest: every slip
+  // rate below rest_rate and the stack statically stable (margin > 1: the equilibrium of the
+  // current wells and depths holds every layer inside its well). With frozen clocks G, the wells
+  // and U are then fixed, the energy is convex, and nothing can move any more. An aftershock is an
+  // abrupt drop of the held stress after that: a monotone descent of the sampled sigma by more
+  // than aftershock_drop (the paper's observable). Whatever moves after t_rest moves because of
+  // aging. Crossings are grouped into events (gaps > event_gap) as well (events_*.csv).
+  for (std::size_t k = 0; k < res.t.size(); ++k)
+    if (res.max_rate[k] < p.rest_rate && res.margin[k] > 1.0) {
+      res.t_rest = res.t[k];
+      break;
+    }
   std::vector<SlipEvent> all;
   std::set<int> layers;
   for (std::size_t i = 0; i < hits.size(); ++i) {
@@ -356,30 +362,57 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
     layers.insert(hits[i].layer);
   }
   if (!all.empty()) all.back().layers = int(layers.size());
-  double prev_end = 0.0;
-  bool after_first = false;
+  // stress drops after the rest
+  if (res.t_rest >= 0) {
+    std::size_t k = 0;
+    while (k < res.t.size() && res.t[k] <= res.t_rest) ++k;
+    while (k + 1 < res.t.size()) {
+      if (!(res.sigma[k + 1] < res.sigma[k])) {
+        ++k;
+        continue;
+      }
+      std::size_t j = k;
+      double vmax = 0.0;
+      while (j + 1 < res.t.size() && res.sigma[j + 1] < res.sigma[j]) vmax = std::max(vmax, res.max_rate[++j]);
+      const double drop = res.sigma[k] - res.sigma[j];
+      if (drop > p.aftershock_drop) {
+        SlipEvent e;
+        e.t_start = res.t[k];
+        e.t_end = res.t[j];
+        e.sigma_start = res.sigma[k];
+        e.sigma_end = res.sigma[j];
+        e.drop = drop;
+        e.rate_max = vmax;
+        e.rate_before = res.max_rate[k];
+        e.margin_before = res.margin[k];
+        e.aftershock = true;
+        std::set<int> in;
+        for (const auto& h : hits)
+          if (h.t > e.t_start && h.t <= e.t_end) {
+            ++e.crossings;
+            if (in.empty()) e.first_layer = h.layer;
+            in.insert(h.layer);
+          }
+        e.layers = int(in.size());
+        res.events.push_back(e);
+      }
+      k = j;
+    }
+  }
   for (auto& e : all) {
-    const bool quiet = e.t_start - prev_end > p.event_gap;
-    bool rested = false;
     e.margin_before = std::numeric_limits<double>::infinity();
     double s_low = e.sigma_end;
     for (std::size_t k = 0; k < res.t.size() && res.t[k] <= e.t_end + 1e-12; ++k) {
       if (res.t[k] >= e.t_start) s_low = std::min(s_low, res.sigma[k]);
-      if (res.t[k] >= e.t_start || res.t[k] <= prev_end) continue;
-      if (res.max_rate[k] < p.rest_rate && res.margin[k] > 1.0) rested = true;
-      if (res.t[k] < e.t_start - p.event_gap) continue;
+      if (res.t[k] >= e.t_start || res.t[k] < e.t_start - p.event_gap) continue;
       e.rate_before = std::max(e.rate_before, res.max_rate[k]);
       e.margin_before = std::min(e.margin_before, res.margin[k]);
     }
-    const bool rest = quiet && rested;
-    prev_end = e.t_end;
     e.drop = e.sigma_start - s_low;
-    e.aftershock = rest;
+    for (const auto& a : res.events)
+      if (e.t_start <= a.t_end && e.t_end > a.t_start) e.aftershock = true;
     res.all_events.push_back(e);
-    if (rest) {
-      res.events.push_back(e);
-      after_first = true;
-    } else if (!after_first) {
+    if (res.t_rest < 0 || e.t_start <= res.t_rest) {
       res.relaxation.crossings += e.crossings;
       res.relaxation.t_end = e.t_end;
       res.relaxation.layers = std::max(res.relaxation.layers, e.layers);
@@ -440,6 +473,7 @@ StopParams stop_from_config(const core::Config& cfg) {
   s.wait = cfg.get_double("stack.stop_wait");
   s.event_gap = cfg.get_double("stack.event_gap");
   s.rest_rate = cfg.get_double("stack.rest_rate");
+  s.aftershock_drop = cfg.get_double("stack.aftershock_drop");
   s.samples = int(std::clamp<std::int64_t>(cfg.get_int("stack.samples"), 2, 100000000));
   s.frames = int(std::clamp<std::int64_t>(cfg.get_int("stack.frames"), 1, 100000));
   s.validate();

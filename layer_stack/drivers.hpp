@@ -128,12 +128,14 @@ struct StopParams {
   double wait = 2000.0;
   double event_gap = 5.0;
   double rest_rate = 1e-4;     //!< the stack is at rest when every slip rate is below this
+  double aftershock_drop = 0.005;  //!< smallest abrupt stress drop counted as an aftershock
   int samples = 2000;
   int frames = 200;
   void validate(const std::string& prefix = "stack.") const;
 };
 
-//! One slip event after the stop: crossings closer than event_gap in time.
+//! One slip event after the stop: crossings closer than event_gap in time (events_*.csv), or one
+//! aftershock: an abrupt drop of the held stress (aftershocks_*.csv; crossings counts those in it).
 struct SlipEvent {
   double t_start = 0.0, t_end = 0.0;   //!< times since the stop
   int crossings = 0, layers = 0, first_layer = 0;
@@ -141,7 +143,8 @@ struct SlipEvent {
   double drop = 0.0;                   //!< sigma_start - (lowest sampled sigma during the event, or sigma_end)
   double rate_before = 0.0;            //!< largest slip rate sampled in the event_gap before it
   double margin_before = 0.0;          //!< smallest static margin sampled in the event_gap before it
-  bool aftershock = false;             //!< from rest (see stop_protocol)
+  double rate_max = 0.0;               //!< aftershocks: the largest slip rate sampled during the drop
+  bool aftershock = false;             //!< crossings: inside an aftershock's drop
 };
 
 struct StopResult {
@@ -153,8 +156,9 @@ struct StopResult {
   std::vector<double> max_rate;               //!< largest |dx_i/dt| at each sample
   std::vector<double> margin;                 //!< static_margin at each sample
   SlipEvent relaxation;                       //!< the slips that run out the drive's motion (crossings, last time)
-  std::vector<SlipEvent> events;              //!< aftershocks: slips that start from rest
-  std::vector<SlipEvent> all_events;          //!< every slip event after the stop (aftershock or not)
+  double t_rest = -1.0;                       //!< first sample at rest (rates < rest_rate, margin > 1); -1: never
+  std::vector<SlipEvent> events;              //!< aftershocks: abrupt stress drops after t_rest
+  std::vector<SlipEvent> all_events;          //!< every group of crossings after the stop
   Band band_at_stop;                          //!< band of the last fifth of the drive
 };
 

@@ -292,9 +292,11 @@ single_strain = 100.0    # strain per single-interface rate, > 0
 stop_rate = 0.3          # drive rate before the stop, > 0
 stop_strain = 30.0       # strain driven before the stop, > 0
 stop_wait = 2000.0       # time waited after the stop, > 0
-event_gap = 5.0          # crossings closer than this in time form one event, > 0
-rest_rate = 1e-4         # an event that starts after event_gap with every slip rate below this is an
-                         # aftershock (a slip from rest); the others run out the drive's motion, > 0
+event_gap = 5.0          # crossings closer than this in time form one event (events_*.csv), > 0
+rest_rate = 1e-4         # the relaxation ends at the first sample with every slip rate below this and the
+                         # static margin above 1 (at rest, statically stable), > 0
+aftershock_drop = 0.005  # an aftershock: an abrupt drop of the held stress by more than this after the
+                         # relaxation (a monotone descent of the samples; one crossing unloads ~k0/N), > 0
 )" + aging::default_toml("exp_saturation");
 }
 

@@ -502,22 +502,31 @@ TEST(CreepRejuvenation, NeighbourSlipLowersTheAge) {
 }
 
 TEST(StopProtocol, CreepRejuvenationGivesAftershocksAndFrozenNone) {
-  // scenes/stack_aftershocks.toml in small: N = 32, b = 300
-  auto sp = creep_stack(32, 300.0);
+  // scenes/stack_aftershocks.toml in small (N = 24): creep rejuvenation b = 70, G = 2 + log(1 + s/10)
+  auto cfg = core::Config::from_defaults(ls::default_toml());
+  for (const char* s : {"stack.layers=24", "stack.creep_rejuvenation=70", "aging.kind=\"log\"", "aging.g0=2",
+                        "aging.tau0=10"})
+    cfg.set(s);
+  const auto sp = ls::stack_from_config(cfg);
   ls::StopParams p;
   p.rate = 0.3;
   p.drive_strain = 15.0;
-  p.wait = 150.0;
-  p.samples = 300;
+  p.wait = 200.0;
+  p.samples = 400;
   p.frames = 10;
   p.rest_rate = 0.01;
-  const auto aging = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, false, core::RandomStream(1));
-  const auto frozen = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, true, core::RandomStream(1));
+  const core::RandomStream root(2);
+  const auto aging = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, false, root);
+  const auto frozen = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, true, root);
+  ASSERT_GE(aging.t_rest, 0.0);
+  ASSERT_GE(frozen.t_rest, 0.0);
   EXPECT_GT(aging.events.size(), 0u);
   EXPECT_EQ(frozen.events.size(), 0u);
   for (const auto& e : aging.events) {
-    EXPECT_TRUE(e.aftershock);
-    EXPECT_GT(e.t_start, p.event_gap);
+    EXPECT_GT(e.t_start, aging.t_rest);
+    EXPECT_GT(e.drop, p.aftershock_drop);
   }
-  EXPECT_LT(frozen.max_rate.back(), 1e-6);  // frozen: at rest for good
+  // frozen: at rest for good, the stress flat after the relaxation
+  EXPECT_LT(frozen.max_rate.back(), 1e-6);
+  EXPECT_NEAR(frozen.sigma.back(), frozen.sigma[frozen.sigma.size() / 2], 1e-6);
 }
