@@ -530,3 +530,16 @@ TEST(StopProtocol, CreepRejuvenationGivesAftershocksAndFrozenNone) {
   EXPECT_LT(frozen.max_rate.back(), 1e-6);
   EXPECT_NEAR(frozen.sigma.back(), frozen.sigma[frozen.sigma.size() / 2], 1e-6);
 }
+
+TEST(StopProtocol, AftershockSceneIsAValidConfig) {
+  auto cfg = core::Config::from_defaults(ls::default_toml());
+  cfg.merge_file(std::string(AGINGSHEAR_TEST_DATA) + "/../../scenes/stack_aftershocks.toml");
+  const auto sp = ls::stack_from_config(cfg);
+  const auto stop = ls::stop_from_config(cfg);
+  EXPECT_EQ(sp.creep_rejuvenation, 70.0);
+  EXPECT_EQ(aging::kind_name(sp.interface.aging.law), "log");
+  EXPECT_NEAR(sp.interface.aging.value(0.0), 2.0, 1e-12);
+  EXPECT_EQ(stop.rest_rate, 0.01);
+  ls::LayerStack m(sp, stop.rate, core::RandomStream(1));
+  EXPECT_TRUE(m.age_states());
+}
