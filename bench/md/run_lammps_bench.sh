@@ -11,7 +11,10 @@
 # 48000 disks (tiled packings) and the memory per particle (up to ~1e6 disks).
 #
 # usage: bench/md/run_lammps_bench.sh [BUILD_DIR=build] [NSTEPS=20000] [NWARM=1000]
-# output: bench/results/md_lammps.csv, md_scaling.csv, md_bench.md (atom-steps per second)
+# output: bench/results/md_lammps.csv, md_scaling.csv, md_bench.md (atom-steps per second);
+# AGINGSHEAR_BENCH_RESULTS=DIR writes them to DIR instead. PIN_CPU=K runs the one-core runs
+# (ours and LAMMPS) on CPU K (taskset); empty (default): no pinning. OMP_WAIT_POLICY and other
+# OpenMP variables are passed through.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${1:-$root/build}
@@ -19,7 +22,7 @@ nsteps=${2:-20000}
 nwarm=${3:-1000}
 peers=${AGINGSHEAR_PEERS:-$root/../shared/peers/lammps}
 work=${AGINGSHEAR_BENCH_WORK:-/tmp/agingshear-bench-md}
-res=$root/bench/results
+res=${AGINGSHEAR_BENCH_RESULTS:-$root/bench/results}
 mkdir -p "$work" "$res"
 
 # --- tools -----------------------------------------------------------------------------------
@@ -44,9 +47,12 @@ for n in 3000 30000; do
   fi
 done
 
+pin() {  # pin CORES -> taskset prefix for one-core runs
+  if [[ $1 == 1 && -n ${PIN_CPU:-} ]]; then echo "taskset -c $PIN_CPU"; fi
+}
 lammps() {  # lammps NP BINARY PAIR DATA -> atom-steps/s of the timed run
   local np=$1 bin=$2 pair=$3 data=$4 log=$work/lmp.log
-  "${mpirun[@]}" -np "$np" "$bin" -in "$peers/in.shear" -var data "$data" -var pair "$pair" \
+  $(pin "$np") "${mpirun[@]}" -np "$np" "$bin" -in "$peers/in.shear" -var data "$data" -var pair "$pair" \
     -var skin 0.5 -var nwarm "$nwarm" -var nsteps "$nsteps" -log "$log" -screen none >/dev/null
   local t n
   t=$(grep "^Loop time" "$log" | tail -1 | awk '{print $4}')
@@ -54,7 +60,7 @@ lammps() {  # lammps NP BINARY PAIR DATA -> atom-steps/s of the timed run
   python3 -c "print($n * $nsteps / $t)"
 }
 ours() {  # ours THREADS V0 XYZ [TILE] -> csv line of md_bench
-  OMP_PROC_BIND=false "$bench" "$3" "$nsteps" "$1" "$2" "$nwarm" 0.002 "${4:-1}"
+  OMP_PROC_BIND=false $(pin "$1") "$bench" "$3" "$nsteps" "$1" "$2" "$nwarm" 0.002 "${4:-1}"
 }
 
 # --- engines side by side (interleaved, one run each) ------------------------------------------
