@@ -331,9 +331,11 @@ struct ForceArgs {
 // vectorises; compiled for AVX2 where the CPU has it, with the same IEEE results as the SSE2
 // clone: no FMA contraction, no reassociation): minimum-image separation across the sheared
 // boundary, contact test d < S, the repulsion's radial factor, the dashpot with the image
-// velocity, and the pair force of each entry (0 when not in contact). Pass B, scalar and in list
-// order (so sums depend on nothing but the state): contact clocks (formed / opened), the aging
-// term in its blend zone, the per-particle sums and the stress sums.
+// velocity, the contact clocks (formed / opened), the pair force of each entry (0 when not in
+// contact; with a constant G the aging attraction included), the per-entry stress terms and
+// their sums in kLanes fixed partial sums. Then, in list order (so sums depend on nothing but the
+// state): the aging attraction of the other laws in its blend zone (the logarithmic law through
+// log_zone's vectorised G), and the per-particle sums.
 constexpr int kBuf = 512;
 constexpr int kLanes = 4;  // explicit partial sums: the order is fixed by the source, not the ISA
 
@@ -342,8 +344,8 @@ struct EntryBuffer {
   alignas(64) double age[kBuf], gv[kBuf];  // the logarithmic law: ages, then G of the blend zone
   alignas(64) std::int32_t zone[kBuf];     // entries in the blend zone (pb != 0), in order
   alignas(64) double t[9][kBuf];  // stress terms per entry: int xx, xy, yy; diss xx, xy, yx, yy;
-                                  // (d/S)^2 of contacts (1 otherwise), for the overlap check;
-                                  // 1 for a contact (their count)
+                                  // 0 for a contact below md.min_distance_ratio (1 otherwise),
+                                  // for the overlap check; 1 for a contact (their count)
   alignas(64) std::int32_t own[kBuf];
 };
 
