@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "cli/commands.hpp"
 #include "core/csv.hpp"
@@ -239,6 +240,10 @@ void register_stack(CLI::App& app) {
 void demo_steps_stack(std::vector<std::vector<std::string>>& steps, const std::string& out_root) {
   // A shear band in the reentrant regime, with its slip-rate heat map.
   steps.push_back({"stack", "run", "--out", out_root + "/stack-run", "--set", "stack.strain=30"});
+  // Aftershocks after the drive stops (creep rejuvenation), with the frozen control.
+  const auto scene = core::source_dir() / "scenes" / "stack_aftershocks.toml";
+  if (std::filesystem::exists(scene))
+    steps.push_back({"stack", "stop", "--out", out_root + "/stack-stop", "--config", scene.string()});
 }
 
 }  // namespace cli
