@@ -58,7 +58,8 @@ struct Logarithmic {
   //! the caller. One log instead of log1p (about half the cost). Accuracy: absolute error a few
   //! ulp of log(tau0 + s) (~4e-15 at s = 1e8), against aging::value's log1p form; the relative
   //! error grows for s << tau0 (cancellation), the absolute one does not. Tested to 1e-14
-  //! absolute for s in [0, 1e8] (tests/aging). Used by the MD force pass.
+  //! absolute for s in [0, 1e8] (tests/aging). The MD force pass evaluates this same form with
+  //! md::fast_log (md/fast_log.hpp: plain arithmetic, so the loop over contacts vectorises).
   double value_fast(double s, double log_tau0) const { return g0 + (std::log(tau0 + s) - log_tau0); }
   double value_fast(double s) const { return value_fast(s, std::log(tau0)); }
 };
