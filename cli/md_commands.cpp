@@ -98,6 +98,11 @@ fs::path resolve_from(const fs::path& from) {
   return from;
 }
 
+// The files of md shear. trace.csv grows with the run: its first write (at the first checkpoint)
+// creates it atomically with the rows so far; every later checkpoint appends only the rows sampled
+// since (formatted once, when sampled), so a run of days costs O(rows) in time and memory, not a
+// rewrite of the whole trace per checkpoint. A checkpoint's trace always ends at its step; only a
+// hard kill during an append can leave a partial last line (SIGINT/SIGTERM write a checkpoint).
 class ShearFiles : public md::ShearObserver {
  public:
   ShearFiles(fs::path out, std::string meta, const md::Engine& e, bool quiet, std::int64_t last)
@@ -107,10 +112,18 @@ class ShearFiles : public md::ShearObserver {
   void sample(const md::Engine& e, const md::Analysis& a) override {
     const auto& o = e.last();
     const double n = double(e.particles().size());
-    rows_.push_back({e.time(), e.strain(), o.interaction.xy, o.p_xx(), o.p_yy(), e.box().ly,
-                     double(o.contacts), a.mean_g, o.kinetic_energy / n, o.dissipative.xy,
-                     o.dissipative.yx, o.kinetic.xy, o.interaction.xx, o.interaction.yy, e.box().offset,
-                     double(e.step_count())});
+    const double row[] = {e.time(), e.strain(), o.interaction.xy, o.p_xx(), o.p_yy(), e.box().ly,
+                          double(o.contacts), a.mean_g, o.kinetic_energy / n, o.dissipative.xy,
+                          o.dissipative.yx, o.kinetic.xy, o.interaction.xx, o.interaction.yy,
+                          e.box().offset, double(e.step_count())};
+    bool comma = false;
+    for (double v : row) {
+      if (comma) pending_ += ',';
+      pending_ += core::format_double(v);
+      comma = true;
+    }
+    pending_ += '\n';
+    ++rows_;
     progress_.set(double(e.step_count()));
   }
   void snapshot(const md::Engine& e) override {
@@ -126,24 +139,30 @@ class ShearFiles : public md::ShearObserver {
     write_trace();
   }
   void write_trace() {
-    std::ostringstream s;
-    s << "t,strain,sigma_xy,p_xx,p_yy,l_y,contacts,mean_g,kinetic,sigma_xy_diss,sigma_yx_diss,"
-         "sigma_xy_kin,sigma_xx,sigma_yy,offset,step\n";
-    for (const auto& r : rows_) {
-      for (std::size_t k = 0; k < r.size(); ++k) s << (k ? "," : "") << core::format_double(r[k]);
-      s << "\n";
+    const fs::path path = out_ / "trace.csv";
+    if (!started_) {
+      write_text(path, "t,strain,sigma_xy,p_xx,p_yy,l_y,contacts,mean_g,kinetic,sigma_xy_diss,"
+                       "sigma_yx_diss,sigma_xy_kin,sigma_xx,sigma_yy,offset,step\n" + pending_);
+      started_ = true;
+    } else if (!pending_.empty()) {
+      std::ofstream f(path, std::ios::binary | std::ios::app);
+      f.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+      f.flush();
+      if (!f) throw core::Error("cannot append to " + path.string());
     }
-    write_text(out_ / "trace.csv", s.str());
+    pending_.clear();
   }
   void finish() { progress_.finish(); }
-  std::size_t rows() const { return rows_.size(); }
+  std::size_t rows() const { return rows_; }
 
  private:
   fs::path out_;
   std::string meta_;
   core::Progress progress_;
   std::int64_t first_;
-  std::vector<std::vector<double>> rows_;
+  std::string pending_;  // formatted rows not yet in trace.csv
+  std::size_t rows_ = 0;
+  bool started_ = false;
 };
 
 void run_shear(const RunOptions& opt, const std::string& from_arg) {

@@ -48,5 +48,28 @@ AGINGSHEAR_PYTHON=/nonexistent/python3 "$bin" aging curve --quiet --out "$tmp/cf
 check "config + set resolved in run.json" grep -q '"tau0": 7.0' "$tmp/cfg/run.json"
 check "config kind used" grep -q '"kind": "log"' "$tmp/cfg/run.json"
 
+# md shear: trace.csv grows by appending at each checkpoint; the result equals one final write.
+export AGINGSHEAR_PYTHON=/nonexistent/python3  # no plots needed below
+"$bin" md prepare --quiet --out "$tmp/prep" --set md.n=100 2>/dev/null
+shear() { "$bin" md shear --quiet --from "$tmp/prep" --set md.rate=0.01 --set md.sample_every=10 "$@" 2>/dev/null; }
+shear --out "$tmp/one" --set md.strain=0.3 --set md.checkpoint_every=0
+shear --out "$tmp/many" --set md.strain=0.3 --set md.checkpoint_every=700
+check "md trace with appends equals one write" cmp -s "$tmp/one/trace.csv" "$tmp/many/trace.csv"
+check "md trace has every row" test "$(wc -l <"$tmp/many/trace.csv")" -eq 302
+# SIGTERM (SIGINT alike; a background job of a script ignores SIGINT): the run stops at a
+# checkpoint, and its trace holds whole lines only.
+"$bin" md shear --quiet --from "$tmp/prep" --set md.rate=0.01 --set md.sample_every=10 \
+  --out "$tmp/int" --set md.strain=100 --set md.checkpoint_every=500 2>/dev/null &
+pid=$!
+for _ in $(seq 100); do [ -s "$tmp/int/trace.csv" ] && break; sleep 0.1; done
+sleep 0.5
+kill -TERM "$pid"
+wait "$pid"; rc=$?
+check "md shear stops on SIGTERM with exit 0" test "$rc" -eq 0
+check "md shear stopped before the end" grep -q '"stopped": true' "$tmp/int/run.json"
+check "md trace after SIGTERM ends with a whole line" test "$(tail -c 1 "$tmp/int/trace.csv" | od -An -c | tr -d ' ')" = '\n'
+check "md trace rows after SIGTERM have 16 fields" awk -F, 'NF != 16 { bad = 1 } END { exit bad }' "$tmp/int/trace.csv"
+unset AGINGSHEAR_PYTHON
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
