@@ -328,8 +328,8 @@ struct ForceArgs {
 
 // The force pass works on batches of particles whose list entries (contiguous in the CSR list)
 // fit a buffer. Pass A, element-wise over the batch's entries and free of branches (so it
-// vectorises; compiled for AVX2 where the CPU has it, with the same IEEE results as the SSE2
-// clone: no FMA contraction, no reassociation): minimum-image separation across the sheared
+// vectorises; compiled for AVX-512 (x86-64-v4) or AVX2 where the CPU has them, with the same
+// IEEE results as the SSE2 clone: no FMA contraction (-ffp-contract=off), no reassociation): minimum-image separation across the sheared
 // boundary, contact test d < S, the repulsion's radial factor, the dashpot with the image
 // velocity, the contact clocks (formed / opened), the pair force of each entry (0 when not in
 // contact; with a constant G the aging attraction included), the per-entry stress terms and
@@ -446,11 +446,11 @@ inline __attribute__((always_inline)) void entry_math_body(
 }
 
 #if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GNUC__) && !defined(__clang__)
-#define MD_CLONES __attribute__((target_clones("avx2", "default")))
+#define MD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define MD_CLONES
 #endif
-// One runtime-dispatched (AVX2 / default) entry point per instantiation of the pair kernel:
+// One runtime-dispatched (AVX-512 / AVX2 / default) entry point per instantiation of the pair kernel:
 // target_clones is applied to these plain functions, not to the template itself.
 #define MD_ENTRY_MATH(name, kG, kStress)                                                         \
   MD_CLONES void name(int m, const Geometry& g, const std::int32_t* __restrict own,             \
@@ -472,8 +472,8 @@ MD_ENTRY_MATH(entry_math_log_nostress, 3, false)
 
 // The logarithmic law for the entries of the blend zone (about a quarter of the entries of an
 // aged packing): their indices gathered without a branch, then G = g0 + (log(tau0 + age) -
-// log tau0) for each, by md::fast_log in a loop that vectorises (AVX2 clone; the same bits on
-// both). Returns the number of zone entries (B.zone[0..k), B.gv[0..k)).
+// log tau0) for each, by md::fast_log in a loop that vectorises (AVX-512 and AVX2 clones; the
+// same bits on all three). Returns the number of zone entries (B.zone[0..k), B.gv[0..k)).
 MD_CLONES int log_zone(int m, const Geometry& g, EntryBuffer& __restrict B) {
   int k = 0;
   for (int q = 0; q < m; ++q) {
