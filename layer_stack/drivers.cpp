@@ -38,6 +38,54 @@ std::vector<double> slip_rates(const std::vector<double>& x1, const std::vector<
   return r;
 }
 
+// A well crossing after the stop: time since the stop, layer, stress just after it.
+struct Hit {
+  double t;
+  int layer;
+  double sigma;
+};
+
+// The aftershocks of a stop run: every monotone descent of the sampled stress after res.t_rest by
+// more than min_drop, with the largest slip rate in it and the crossings (hits) it contains.
+std::vector<SlipEvent> stress_drops(const StopResult& res, const std::vector<Hit>& hits, double min_drop) {
+  std::vector<SlipEvent> out;
+  std::size_t k = 0;
+  while (k < res.t.size() && res.t[k] <= res.t_rest) ++k;
+  while (k + 1 < res.t.size()) {
+    if (!(res.sigma[k + 1] < res.sigma[k])) {
+      ++k;
+      continue;
+    }
+    std::size_t j = k;
+    double vmax = 0.0;
+    while (j + 1 < res.t.size() && res.sigma[j + 1] < res.sigma[j]) vmax = std::max(vmax, res.max_rate[++j]);
+    const double drop = res.sigma[k] - res.sigma[j];
+    if (drop > min_drop) {
+      SlipEvent e;
+      e.t_start = res.t[k];
+      e.t_end = res.t[j];
+      e.sigma_start = res.sigma[k];
+      e.sigma_end = res.sigma[j];
+      e.drop = drop;
+      e.rate_max = vmax;
+      e.rate_before = res.max_rate[k];
+      e.margin_before = res.margin[k];
+      e.aftershock = true;
+      std::set<int> in;
+      for (const auto& h : hits)
+        if (h.t > e.t_start && h.t <= e.t_end) {
+          ++e.crossings;
+          if (in.empty()) e.first_layer = h.layer;
+          in.insert(h.layer);
+        }
+      e.layers = int(in.size());
+      out.push_back(e);
+    }
+    k = j;
+  }
+  return out;
+}
+
 }  // namespace
 
 void RunParams::validate(const std::string& p) const {
@@ -298,11 +346,6 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
   model.set_rate(ts, 0.0);
   if (freeze) model.freeze_aging(ts);
   integ->restart();
-  struct Hit {
-    double t;
-    int layer;
-    double sigma;
-  };
   std::vector<Hit> hits;
   integ->on_cross = [&](const Crossing& c) {
     hits.push_back({c.t - ts, c.layer, model.sigma(c.t, integ->x().data())});
@@ -362,43 +405,7 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
     layers.insert(hits[i].layer);
   }
   if (!all.empty()) all.back().layers = int(layers.size());
-  // stress drops after the rest
-  if (res.t_rest >= 0) {
-    std::size_t k = 0;
-    while (k < res.t.size() && res.t[k] <= res.t_rest) ++k;
-    while (k + 1 < res.t.size()) {
-      if (!(res.sigma[k + 1] < res.sigma[k])) {
-        ++k;
-        continue;
-      }
-      std::size_t j = k;
-      double vmax = 0.0;
-      while (j + 1 < res.t.size() && res.sigma[j + 1] < res.sigma[j]) vmax = std::max(vmax, res.max_rate[++j]);
-      const double drop = res.sigma[k] - res.sigma[j];
-      if (drop > p.aftershock_drop) {
-        SlipEvent e;
-        e.t_start = res.t[k];
-        e.t_end = res.t[j];
-        e.sigma_start = res.sigma[k];
-        e.sigma_end = res.sigma[j];
-        e.drop = drop;
-        e.rate_max = vmax;
-        e.rate_before = res.max_rate[k];
-        e.margin_before = res.margin[k];
-        e.aftershock = true;
-        std::set<int> in;
-        for (const auto& h : hits)
-          if (h.t > e.t_start && h.t <= e.t_end) {
-            ++e.crossings;
-            if (in.empty()) e.first_layer = h.layer;
-            in.insert(h.layer);
-          }
-        e.layers = int(in.size());
-        res.events.push_back(e);
-      }
-      k = j;
-    }
-  }
+  if (res.t_rest >= 0) res.events = stress_drops(res, hits, p.aftershock_drop);
   for (auto& e : all) {
     e.margin_before = std::numeric_limits<double>::infinity();
     double s_low = e.sigma_end;

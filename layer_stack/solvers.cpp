@@ -4,19 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "core/error.hpp"
+#include "core/validate.hpp"
 #include "pt_model/cvode.hpp"
 
 namespace layer_stack {
 namespace {
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // ---- CVODE through tier 1's wrapper: structured O(N) Newton solves, or dense LU -------------
 //
@@ -119,7 +113,6 @@ class ImplicitEuler final : public Integrator {
   ImplicitEuler(LayerStack& model, const SolverParams& p) : Integrator(model), n_(model.size()), dt_(p.dt) {
     f_.assign(std::size_t(n_), 0.0);
     s_.assign(std::size_t(n_), 0.0);
-    d_.assign(std::size_t(n_), 0.0);
     r_.assign(std::size_t(n_), 0.0);
   }
 
@@ -141,7 +134,7 @@ class ImplicitEuler final : public Integrator {
     if (ages) {
       // ages first, implicit in tau with the neighbours' rates r_i of the step's start:
       // tau1 = (tau0 + h) / (1 + h r_i); then x by the linearly implicit step with G(tau1)
-      model_.age_slopes(t1, x_.data(), d_.data(), r_.data());
+      model_.age_slopes(t1, x_.data(), nullptr, r_.data());
       if (running)
         for (int i = 0; i < n_; ++i) {
           double& tau = x_[std::size_t(n_ + i)];
@@ -183,7 +176,7 @@ class ImplicitEuler final : public Integrator {
 
   int n_;
   double dt_;
-  std::vector<double> f_, s_, d_, r_;
+  std::vector<double> f_, s_, r_;
   PeriodicTridiagonal newton_;
   SolverStats stats_;
 };
@@ -206,10 +199,9 @@ SolverKind parse_solver(const std::string& name, const std::string& key) {
 }
 
 void SolverParams::validate(const std::string& p) const {
-  if (!(rtol > 0 && rtol < 1)) throw core::Error(p + "rtol = " + num(rtol) + " is out of range: must be in (0, 1)");
-  if (!(atol > 0) || !std::isfinite(atol))
-    throw core::Error(p + "atol = " + num(atol) + " is out of range: must be > 0");
-  if (!(dt > 0) || !std::isfinite(dt)) throw core::Error(p + "dt = " + num(dt) + " is out of range: must be > 0");
+  core::require(rtol > 0 && rtol < 1, p + "rtol", rtol, "must be in (0, 1)");
+  core::require(atol > 0 && std::isfinite(atol), p + "atol", atol, "must be > 0");
+  core::require(dt > 0 && std::isfinite(dt), p + "dt", dt, "must be > 0");
 }
 
 std::unique_ptr<Integrator> make_integrator(LayerStack& model, const SolverParams& params) {

@@ -3,49 +3,33 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/validate.hpp"
 
 namespace layer_stack {
-namespace {
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-}  // namespace
+using core::require;
 
 std::string to_string(CouplingKind k) { return k == CouplingKind::viscous ? "viscous" : "rejuvenation"; }
 
 CouplingKind parse_coupling(const std::string& name, const std::string& key) {
-  if (name == "viscous") return CouplingKind::viscous;
-  if (name == "rejuvenation") return CouplingKind::rejuvenation;
-  throw core::Error(key + " = \"" + name + "\" is unknown: must be viscous or rejuvenation");
+  return core::choice(key, name, {"viscous", "rejuvenation"}) == 0 ? CouplingKind::viscous
+                                                                   : CouplingKind::rejuvenation;
 }
 
 void StackParams::validate(const std::string& p) const {
-  if (layers < 1 || layers > 1000000)
-    throw core::Error(p + "layers = " + std::to_string(layers) + " is out of range: must be in [1, 1e6]");
+  require(layers >= 1 && layers <= 1000000, p + "layers", layers, "must be in [1, 1e6]");
   interface.validate(p);
-  if (!std::isfinite(coupling) || coupling < 0)
-    throw core::Error(p + "coupling = " + num(coupling) + " is out of range: must be >= 0");
-  if (!std::isfinite(initial_age) || initial_age < 0)
-    throw core::Error(p + "initial_age = " + num(initial_age) + " is out of range: must be >= 0");
-  if (!(rejuvenation >= 0 && rejuvenation <= 1))
-    throw core::Error(p + "rejuvenation = " + num(rejuvenation) + " is out of range: must be in [0, 1]");
-  if (!std::isfinite(creep_rejuvenation) || creep_rejuvenation < 0)
-    throw core::Error(p + "creep_rejuvenation = " + num(creep_rejuvenation) + " is out of range: must be >= 0");
-  if (!std::isfinite(creep_self) || creep_self < 0)
-    throw core::Error(p + "creep_self = " + num(creep_self) + " is out of range: must be >= 0");
-  if (!std::isfinite(creep_eps) || !(creep_eps > 0))
-    throw core::Error(p + "creep_eps = " + num(creep_eps) + " is out of range: must be > 0");
-  if (coupling_kind == CouplingKind::rejuvenation && coupling > 1)
-    throw core::Error(p + "coupling = " + num(coupling) +
-                      " is out of range: the rejuvenation strength must be in [0, 1]");
+  require(std::isfinite(coupling) && coupling >= 0, p + "coupling", coupling, "must be >= 0");
+  require(std::isfinite(initial_age) && initial_age >= 0, p + "initial_age", initial_age, "must be >= 0");
+  require(rejuvenation >= 0 && rejuvenation <= 1, p + "rejuvenation", rejuvenation, "must be in [0, 1]");
+  require(std::isfinite(creep_rejuvenation) && creep_rejuvenation >= 0, p + "creep_rejuvenation",
+          creep_rejuvenation, "must be >= 0");
+  require(std::isfinite(creep_self) && creep_self >= 0, p + "creep_self", creep_self, "must be >= 0");
+  require(std::isfinite(creep_eps) && creep_eps > 0, p + "creep_eps", creep_eps, "must be > 0");
+  require(coupling_kind != CouplingKind::rejuvenation || coupling <= 1, p + "coupling", coupling,
+          "the rejuvenation strength must be in [0, 1]");
 }
 
 LayerStack::LayerStack(const StackParams& params, double rate, const core::RandomStream& root)
@@ -54,8 +38,7 @@ LayerStack::LayerStack(const StackParams& params, double rate, const core::Rando
       rejuv_(params.coupling_kind == CouplingKind::rejuvenation ? params.coupling : params.rejuvenation),
       creep_b_(params.creep_rejuvenation), creep_self_(params.creep_self), creep_eps_(params.creep_eps),
       age_states_(params.creep_rejuvenation > 0 || params.creep_self > 0 || params.age_states) {
-  if (!(rate >= 0) || !std::isfinite(rate))
-    throw core::Error("stack rate gdot = " + num(rate) + " is out of range: must be >= 0");
+  require(rate >= 0 && std::isfinite(rate), "stack rate gdot", rate, "must be >= 0");
   layers_.reserve(std::size_t(n_));
   for (int i = 0; i < n_; ++i)
     layers_.emplace_back(params.interface.landscape, params.interface.aging, root.split(std::uint64_t(i)));
@@ -93,8 +76,7 @@ void LayerStack::sync_ages(double t, const double* y) {
 }
 
 void LayerStack::set_rate(double t, double rate) {
-  if (!(rate >= 0) || !std::isfinite(rate))
-    throw core::Error("stack rate gdot = " + num(rate) + " is out of range: must be >= 0");
+  require(rate >= 0 && std::isfinite(rate), "stack rate gdot", rate, "must be >= 0");
   u0_ = drive(t);
   t_drive_ = t;
   rate_ = rate;
@@ -138,7 +120,7 @@ void LayerStack::rhs(double t, const double* y, double* ydot) const {
   velocity(t, y, ydot);
   if (!age_states_) return;
   double* a = ydot + n_;
-  if (!(t < t_freeze_)) {
+  if (!clocks_run(t)) {
     for (int i = 0; i < n_; ++i) a[i] = 0.0;
     return;
   }
@@ -160,12 +142,13 @@ void LayerStack::force_slopes(double t, const double* x, double* s) const {
 
 void LayerStack::age_slopes(double t, const double* y, double* d, double* r) const {
   // F_i is linear in G: dF_i/dtau_i = G'(tau_i) F_i|_{G = 1}
-  const bool running = t < t_freeze_;
+  const bool running = clocks_run(t);
   for (int i = 0; i < n_; ++i) {
+    r[i] = 0.0;
+    if (!d) continue;
     const auto& l = layers_[std::size_t(i)];
     const double gp = (running && !l.aging().frozen) ? l.aging().derivative(y[n_ + i]) : 0.0;
     d[i] = gp * l.landscape().force(l.well(), y[i], 1.0);
-    r[i] = 0.0;
   }
   if (!running || (creep_b_ == 0.0 && creep_self_ == 0.0)) return;
   velocity(t, y, tmp_.data());

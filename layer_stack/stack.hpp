@@ -113,7 +113,8 @@ class LayerStack {
   //! dF_i/dx_i = -V_i''(x_i): the diagonal part of the Jacobian of f (the rest is -k0/N 1 1^T).
   void force_slopes(double t, const double* y, double* s) const;
   //! With age states: dF_i/dtau_i (d), and the rejuvenation rate r_i = b (a(v_{i-1}) + a(v_{i+1}))
-  //! at (t, y), so d tau_i/dt = 1 - r_i tau_i (0 for t past the freeze, r_i = 0 there).
+  //! at (t, y), so d tau_i/dt = 1 - r_i tau_i (0 for t past the freeze, r_i = 0 there). d may be
+  //! null (only r wanted).
   void age_slopes(double t, const double* y, double* d, double* r) const;
   //! Age of layer i in state y at t (the state's tau_i, or the clock age).
   double age_of(int i, double t, const double* y) const;

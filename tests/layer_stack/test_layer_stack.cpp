@@ -152,13 +152,7 @@ TEST(LayerStack, SingleLayerReproducesTierOneOnTheSameLandscape) {
 TEST(LayerStack, SingleLayerFlowCurveMatchesTierOne) {
   auto sp = small_stack(1, 0.0);
   const core::RandomStream root(3);
-  ls::RunParams rp;
-  rp.rate = 0.3;
-  rp.strain = 300.0;
-  rp.transient_strain = 30.0;
-  rp.samples = 20000;
-  rp.frames = 10;
-  rp.band_window = 1;
+  const ls::RunParams rp{.rate = 0.3, .strain = 300.0, .transient_strain = 30.0, .samples = 20000, .frames = 10, .band_window = 1};
   const auto r = ls::run_stack(sp, ls::SolverParams{}, rp, root);
   const auto single = ls::single_interface_curve(sp, {0.3}, 300.0, root);
   ASSERT_EQ(single.size(), 1u);
@@ -204,13 +198,7 @@ TEST(Solvers, StructuredCvodeMatchesDenseAndEulerConverges) {
 
 TEST(LayerStack, WithoutAgingTheTimeAveragedProfileIsUniform) {
   auto sp = small_stack(16, 3.0, false);
-  ls::RunParams rp;
-  rp.rate = 0.3;
-  rp.strain = 150.0;
-  rp.transient_strain = 10.0;
-  rp.samples = 1000;
-  rp.frames = 10;
-  rp.band_window = 1;
+  const ls::RunParams rp{.rate = 0.3, .strain = 150.0, .transient_strain = 10.0, .samples = 1000, .frames = 10, .band_window = 1};
   ls::SolverParams eu;
   eu.kind = ls::SolverKind::euler;
   eu.dt = 0.02;
@@ -261,16 +249,8 @@ TEST(BandDetection, SyntheticProfiles) {
 
 TEST(FlowCurve, IdenticalForOneAndTwoThreads) {
   auto sp = small_stack(8, 3.0);
-  ls::RunParams rp;
-  rp.strain = 10.0;
-  rp.transient_strain = 2.0;
-  rp.samples = 200;
-  rp.frames = 10;
-  rp.band_window = 2;
-  ls::FlowCurveParams fp;
-  fp.rates = {0.2, 0.6, 2.0};
-  fp.single_rates = 4;
-  fp.single_strain = 64;
+  const ls::RunParams rp{.strain = 10.0, .transient_strain = 2.0, .samples = 200, .frames = 10, .band_window = 2};
+  ls::FlowCurveParams fp{.rates = {0.2, 0.6, 2.0}, .single_rates = 4, .single_strain = 64};
   core::set_threads(1);
   const auto a = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(9));
   core::set_threads(2);
@@ -288,16 +268,8 @@ TEST(FlowCurve, IdenticalForOneAndTwoThreads) {
 
 TEST(FlowCurve, ContinuationOfOneRateEqualsAnIndependentRun) {
   auto sp = small_stack(8, 3.0);
-  ls::RunParams rp;
-  rp.strain = 8.0;
-  rp.transient_strain = 2.0;
-  rp.samples = 100;
-  rp.frames = 4;
-  rp.band_window = 1;
-  ls::FlowCurveParams fp;
-  fp.rates = {0.4};
-  fp.single_rates = 3;
-  fp.single_strain = 64;
+  const ls::RunParams rp{.strain = 8.0, .transient_strain = 2.0, .samples = 100, .frames = 4, .band_window = 1};
+  ls::FlowCurveParams fp{.rates = {0.4}, .single_rates = 3, .single_strain = 64};
   const auto a = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(4));
   fp.continuation = true;
   const auto b = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(4));
