@@ -503,7 +503,6 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
   double* __restrict pfy = a.pfy;
   double sums[9] = {0, 0, 0, 0, 0, 0, 0, 1.0, 0};
   double ag[3] = {0, 0, 0};  // aging's share of the interaction stress: xx, xy, yy
-  std::int64_t nc = 0;
   std::size_t i = i0;
   while (i < i1) {
     // the batch: particles [ib, iend), entries [e0, e1) with e1 - e0 <= kBuf
@@ -521,30 +520,21 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
                                         : (kStress ? entry_math_log : entry_math_log_nostress);
     kernel(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
            clock, sums);
-    // the logarithmic law: G(tau) V_ag' for the blend-zone entries, in order
-    if constexpr (kAging == 3) {
+    // the aging attraction G V_ag' of blend-zone entry q (the zone entries in order)
+    auto attract = [&](int q, double g) {
+      const double fr = g * B.pb[q], dx = B.dx[q], dy = B.dy[q];
+      const double fx = fr * dx, fy = fr * dy;
+      pfx[e0 + q] += fx;
+      pfy[e0 + q] += fy;
+      if constexpr (kStress) ag[0] += fx * dx, ag[1] += fx * dy, ag[2] += fy * dy;
+    };
+    if constexpr (kAging == 3) {  // the logarithmic law, G vectorised by log_zone
       const int k = log_zone(m, geo, B);
-      for (int j = 0; j < k; ++j) {
-        const int q = B.zone[j];
-        const double fr = B.gv[j] * B.pb[q], dx = B.dx[q], dy = B.dy[q];
-        const double fx = fr * dx, fy = fr * dy;
-        pfx[e0 + q] += fx;
-        pfy[e0 + q] += fy;
-        if constexpr (kStress) ag[0] += fx * dx, ag[1] += fx * dy, ag[2] += fy * dy;
-      }
+      for (int j = 0; j < k; ++j) attract(B.zone[j], B.gv[j]);
     }
-    // any other aging law: G(tau) V_ag' in its blend zone, for the entries inside it, in order
-    if constexpr (kAging == 2) {
-      for (int q = 0; q < m; ++q) {
-        if (B.pb[q] == 0.0) continue;
-        const double g = a.aging->value(clock - formed[e0 + q]);
-        const double fr = g * B.pb[q], dx = B.dx[q], dy = B.dy[q];
-        const double fx = fr * dx, fy = fr * dy;
-        pfx[e0 + q] += fx;
-        pfy[e0 + q] += fy;
-        if constexpr (kStress) ag[0] += fx * dx, ag[1] += fx * dy, ag[2] += fy * dy;
-      }
-    }
+    if constexpr (kAging == 2)  // any other law, G entry by entry
+      for (int q = 0; q < m; ++q)
+        if (B.pb[q] != 0.0) attract(q, a.aging->value(clock - formed[e0 + q]));
     // per-particle sums, in list order
     for (std::size_t p = ib; p < iend; ++p) {
       double fxi = 0.0, fyi = 0.0;
@@ -562,7 +552,7 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
   }
   s.ixx += sums[0] + ag[0], s.ixy += sums[1] + ag[1], s.iyx += sums[1] + ag[1], s.iyy += sums[2] + ag[2];
   s.dxx += sums[3], s.dxy += sums[4], s.dyx += sums[5], s.dyy += sums[6];
-  s.contacts += nc + static_cast<std::int64_t>(sums[8]);
+  s.contacts += static_cast<std::int64_t>(sums[8]);
   s.min_ratio2 = sums[7];
 }
 
