@@ -115,9 +115,13 @@ void run_flowcurve(const RunOptions& opt) {
     cpu += p.cpu_seconds;
   }
   csv.commit();
-  core::CsvWriter single(out / "single_flowcurve.csv", {"rate", "sigma_mean", "sigma_std", "sigma_sem"});
-  for (const auto& p : fc.single) single.row({p.rate, p.sigma_mean, p.sigma_std, p.sigma_sem});
-  single.commit();
+  auto write_curve = [&](const std::string& name, const std::vector<ls::SinglePoint>& c) {
+    core::CsvWriter w(out / name, {"rate", "sigma_mean", "sigma_std", "sigma_sem"});
+    for (const auto& p : c) w.row({p.rate, p.sigma_mean, p.sigma_std, p.sigma_sem});
+    w.commit();
+  };
+  write_curve("single_flowcurve.csv", fc.single);
+  if (!fc.coupled.empty()) write_curve("coupled_flowcurve.csv", fc.coupled);
   for (std::size_t i = 0; i < fc.points.size(); ++i) {
     const auto& p = fc.points[i];
     core::CsvWriter mp(out / ("profile_" + std::to_string(i) + ".csv"), {"layer", "rate"});
@@ -125,23 +129,27 @@ void run_flowcurve(const RunOptions& opt) {
     mp.commit();
   }
   const auto& lr = fc.lever;
-  info.result("lever_rule", {{"ok", lr.ok},
-                             {"sigma_0", lr.sigma_0},
-                             {"gdot_0", lr.gdot_0},
-                             {"gdot_min", lr.gdot_min},
-                             {"sigma_min", lr.sigma_min},
-                             {"band_points", lr.band_points}});
+  auto lever_json = [](const ls::LeverRule& l, const std::string& reference) {
+    return nlohmann::json{{"ok", l.ok},          {"reference", reference},   {"sigma_0", l.sigma_0},
+                          {"gdot_0", l.gdot_0},  {"gdot_min", l.gdot_min},   {"sigma_min", l.sigma_min},
+                          {"band_points", l.band_points}};
+  };
+  const bool coupled = sweep.reference == ls::LeverReference::coupled;
+  info.result("lever_rule", lever_json(lr, coupled ? "coupled" : "single"));
+  if (coupled) info.result("lever_rule_single", lever_json(fc.lever_single, "single"));
   info.result("sweep_wall_seconds", fc.wall_seconds);
   info.result("single_wall_seconds", fc.single_wall_seconds);
   info.result("crossings_total", crossings);
   info.result("cpu_seconds_total", cpu);
   info.result("cpu_seconds_per_crossing", crossings > 0 ? cpu / double(crossings) : 0.0);
-  core::plot("stack_flowcurve.py", {out.string(), std::to_string(sp.layers), fmt(lr.gdot_0), fmt(lr.sigma_0)});
+  core::plot("stack_flowcurve.py", {out.string(), std::to_string(sp.layers), fmt(lr.gdot_0), fmt(lr.sigma_0),
+                                    fmt(fc.lever_single.gdot_0)});
   info.write(out);
   core::info("stack flowcurve: " + std::to_string(fc.points.size()) + " rates in " + fmt(fc.wall_seconds) +
              " s (" + std::to_string(crossings) + " crossings, " +
              fmt(crossings > 0 ? 1e6 * cpu / double(crossings) : 0.0) + " us CPU each); sigma_0 = " +
-             fmt(lr.sigma_0) + ", gdot_0 = " + fmt(lr.gdot_0) + (lr.ok ? "" : " (lever rule not determined)") +
+             fmt(lr.sigma_0) + ", gdot_0 = " + fmt(lr.gdot_0) + (coupled ? " (coupled reference; single interface: " + fmt(fc.lever_single.gdot_0) + ")" : "") +
+             (lr.ok ? "" : " (lever rule not determined)") +
              "; wrote " + out.string());
 }
 

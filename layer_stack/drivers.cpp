@@ -105,6 +105,11 @@ void FlowCurveParams::validate(const std::string& p) const {
   for (double r : rates) require(r > 0 && std::isfinite(r), p + "rates", r, "every rate must be > 0");
   require(single_rates >= 2 && single_rates <= 1000, p + "single_rates", single_rates, "must be in [2, 1000]");
   require(single_strain > 0 && std::isfinite(single_strain), p + "single_strain", single_strain, "must be > 0");
+  require(single_landscapes >= 0 && single_landscapes <= 1000000, p + "single_landscapes", single_landscapes,
+          "must be in [0, 1e6] (0: every layer's)");
+  require(refine >= 0 && refine <= 1000, p + "refine", refine, "must be in [0, 1000]");
+  require(reference_layers >= 1 && reference_layers <= 1000000, p + "reference_layers", reference_layers,
+          "must be in [1, 1e6]");
 }
 
 void StopParams::validate(const std::string& p) const {
@@ -222,14 +227,14 @@ RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
 
 std::vector<SinglePoint> single_interface_curve(const StackParams& sp, const std::vector<double>& rates,
                                                 double strain, const core::RandomStream& root, double* min_rate,
-                                                double* min_sigma) {
+                                                double* min_sigma, int landscapes) {
   pt::SolverParams s;  // tier 1's default: the exact event-driven solver
   if (sp.interface.landscape.kind != pt::LandscapeKind::parabolic) s.kind = pt::SolverKind::cvode;
   pt::FlowCurveParams f;
   f.rates = rates;
   f.wells = std::max<std::int64_t>(64, std::int64_t(strain));
   f.transient_wells = std::max<std::int64_t>(8, f.wells / 5);
-  f.seeds = 1;
+  f.seeds = std::max(1, landscapes);  // seed i = root.split(i): the landscape of layer i
   f.blocks = 16;
   f.reference = false;
   const auto curve = pt::flow_curve(sp.interface, s, f, root);
@@ -240,6 +245,51 @@ std::vector<SinglePoint> single_interface_curve(const StackParams& sp, const std
   for (const auto& q : curve.points) out.push_back({q.rate, q.sigma_mean, q.sigma_std, q.sigma_sem});
   return out;
 }
+
+std::vector<SinglePoint> coupled_interface_curve(const StackParams& sp, const SolverParams& solver,
+                                                 const RunParams& run, const std::vector<double>& rates,
+                                                 int layers, const core::RandomStream& root) {
+  StackParams h = sp;
+  h.drive = DriveKind::parallel;
+  h.layers = std::max(1, std::min(sp.layers, layers));
+  h.weak_layers = std::min(h.weak_layers, h.layers);
+  std::vector<SinglePoint> out(rates.size());
+  core::parallel_for(rates.size(), [&](std::size_t i) {
+    RunParams p = run;
+    p.rate = rates[i];
+    p.keep_profile = false;
+    const auto r = run_stack(h, solver, p, root);
+    out[i] = {rates[i], r.sigma_mean, r.sigma_std, r.sigma_sem};
+  });
+  return out;
+}
+
+namespace {
+
+// The minimum of a reference curve (points by rate) through tier 1's estimate.
+pt::ReentrantMinimum curve_minimum(const std::vector<SinglePoint>& c) {
+  pt::FlowCurve fc;
+  for (const auto& q : c) {
+    pt::FlowCurvePoint p;
+    p.rate = q.rate, p.sigma_mean = q.sigma_mean, p.sigma_std = q.sigma_std, p.sigma_sem = q.sigma_sem;
+    fc.points.push_back(p);
+  }
+  return pt::find_minimum(fc);
+}
+
+// `n` rates strictly inside (a, b), log-spaced.
+std::vector<double> rates_inside(double a, double b, int n) {
+  auto r = core::log_range(a, b, n + 2);
+  return std::vector<double>(r.begin() + 1, r.end() - 1);
+}
+
+// Adds the points of `more` to the curve `c`, keeping it sorted by rate.
+void merge_points(std::vector<SinglePoint>& c, const std::vector<SinglePoint>& more) {
+  c.insert(c.end(), more.begin(), more.end());
+  std::sort(c.begin(), c.end(), [](const SinglePoint& a, const SinglePoint& b) { return a.rate < b.rate; });
+}
+
+}  // namespace
 
 LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers,
                      double min_rate, double min_sigma) {
@@ -252,8 +302,7 @@ LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<R
   lr.sigma_min = min_rate > 0 ? min_sigma : single[imin].sigma_mean;
   double s0 = 0.0;
   for (const auto& r : stack)
-    if (r.window_clusters <= 1.5 && r.window_width >= 1 && r.window_width < layers - 0.5 &&
-        r.drop_max < 0.1 * r.sigma_mean) {
+    if (r.window_sliding >= 1 && r.window_sliding < layers - 0.5 && r.drop_max < 0.1 * r.sigma_mean) {
       s0 += r.sigma_mean;
       ++lr.band_points;
     }
@@ -306,11 +355,45 @@ FlowCurveResult flow_curve(const StackParams& sp, const SolverParams& solver, co
   res.wall_seconds = std::chrono::duration<double>(w1 - w0).count();
   const double lo = *std::min_element(sweep.rates.begin(), sweep.rates.end());
   const double hi = *std::max_element(sweep.rates.begin(), sweep.rates.end());
-  double mr = 0.0, ms = 0.0;
-  res.single = single_interface_curve(sp, core::log_range(lo / 3, hi * 3, sweep.single_rates), sweep.single_strain,
-                                      root, &mr, &ms);
+  const int landscapes = sweep.single_landscapes > 0 ? std::min(sweep.single_landscapes, sp.layers) : sp.layers;
+  RunParams ref_run = run;
+  ref_run.keep_profile = false;
+  // A reference curve at `rates`: single interface (tier 1) or the coupled homogeneous stack.
+  auto curve = [&](bool coupled, const std::vector<double>& rates) {
+    return coupled ? coupled_interface_curve(sp, solver, ref_run, rates, sweep.reference_layers, root)
+                   : single_interface_curve(sp, rates, sweep.single_strain, root, nullptr, nullptr, landscapes);
+  };
+  // The lever rule from a reference curve, refined around its minimum (the minimum of a
+  // piecewise-smooth curve is a kink: a coarse grid misplaces it by a fraction of its spacing)
+  // and around the crossing of sigma_0 on its rising branch.
+  auto lever_from = [&](bool coupled, std::vector<SinglePoint>& c) {
+    c = curve(coupled, core::log_range(lo / 3, hi * 3, sweep.single_rates));
+    auto m = curve_minimum(c);
+    const auto bracket = [&](double r) {  // neighbours of the point at rate r
+      std::size_t k = 0;
+      while (k + 1 < c.size() && c[k].rate < r) ++k;
+      return std::pair{c[k > 0 ? k - 1 : 0].rate, c[std::min(k + 1, c.size() - 1)].rate};
+    };
+    if (m.reentrant && sweep.refine > 0) {
+      std::size_t k = 0;
+      for (std::size_t i = 1; i < c.size(); ++i)
+        if (c[i].sigma_mean < c[k].sigma_mean) k = i;
+      const auto [a, b] = bracket(c[k].rate);
+      merge_points(c, curve(coupled, rates_inside(a, b, sweep.refine)));
+      m = curve_minimum(c);
+    }
+    LeverRule lr = lever_rule(c, res.points, sp.layers, m.reentrant ? m.rate : 0.0, m.reentrant ? m.sigma : 0.0);
+    if (lr.ok && lr.sigma_0 > lr.sigma_min && sweep.refine > 0) {
+      const auto [a, b] = bracket(lr.gdot_0);
+      merge_points(c, curve(coupled, rates_inside(a, b, sweep.refine)));
+      lr = lever_rule(c, res.points, sp.layers, lr.gdot_min, lr.sigma_min);
+    }
+    return lr;
+  };
+  res.lever_single = lever_from(false, res.single);
+  res.lever = res.lever_single;
+  if (sweep.reference == LeverReference::coupled) res.lever = lever_from(true, res.coupled);
   res.single_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w1).count();
-  res.lever = lever_rule(res.single, res.points, sp.layers, mr, ms);
   return res;
 }
 
@@ -333,6 +416,9 @@ double static_margin(const LayerStack& model, double t) {
 
 StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, const StopParams& p,
                          double band_threshold, bool freeze, const core::RandomStream& root) {
+  if (sp.drive != DriveKind::series)
+    throw core::Error("stack.drive = \"parallel\" is not for the stop protocol: with gdot = 0 the held stress "
+                      "of a series stack is what relaxes (use stack.drive = \"series\")");
   StopResult res;
   res.frozen = freeze;
   LayerStack model(sp, p.rate, root);
@@ -465,6 +551,12 @@ FlowCurveParams flowcurve_from_config(const core::Config& cfg) {
   }
   f.single_rates = int(std::clamp<std::int64_t>(cfg.get_int("stack.single_rates"), -1, 100000));
   f.single_strain = cfg.get_double("stack.single_strain");
+  f.single_landscapes = int(std::clamp<std::int64_t>(cfg.get_int("stack.single_landscapes"), -1, 2000000));
+  f.refine = int(std::clamp<std::int64_t>(cfg.get_int("stack.refine"), -1, 100000));
+  f.reference = core::choice("stack.lever_reference", cfg.get_string("stack.lever_reference"), {"single", "coupled"}) == 0
+                    ? LeverReference::single
+                    : LeverReference::coupled;
+  f.reference_layers = int(std::clamp<std::int64_t>(cfg.get_int("stack.reference_layers"), -1, 2000000));
   const auto sweep = cfg.get_string("stack.sweep");
   if (sweep != "independent" && sweep != "continuation")
     throw core::Error("stack.sweep = \"" + sweep + "\" is unknown: must be independent or continuation");

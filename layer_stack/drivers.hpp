@@ -7,11 +7,13 @@
 //   band (band.hpp) per window of frames and for the whole run.
 // Lever rule: a band of width delta slides at gdot_0 and the rest is stuck, so
 //   delta / N = gdot / gdot_0;
-// gdot_0 is read off the single-interface (tier-1) flow curve: the rate on its rising branch
-// (above its minimum) where its stress equals the stack's plateau stress sigma_0 (the mean stack
-// stress over the rates that show one contiguous band narrower than the stack); when sigma_0 lies
-// below the curve's minimum (the coupled band slides more easily than a lone interface), gdot_0
-// is the rate of the minimum: the slowest rate at which one interface can slide steadily.
+// gdot_0 is read off a reference flow curve (stack.lever_reference): the single-interface
+// (tier-1) curve, or the coupled stack's homogeneous curve (LeverReference). It is the rate on the
+// curve's rising branch (above its minimum) where its stress equals the stack's plateau stress
+// sigma_0 (the mean stack stress over the rates in the band regime); when sigma_0 lies below the
+// curve's minimum (the band slides more easily than the reference), gdot_0 is the rate of the
+// minimum: the slowest rate at which the reference slides steadily. The reference curve gets
+// extra rates around its minimum and around the crossing of sigma_0 (FlowCurveParams::refine).
 #pragma once
 
 #include <cstdint>
@@ -73,10 +75,23 @@ RunResult continue_run(Integrator& integ, const RunParams& p);
 //! Mean, std and block-mean sem of samples.
 void sample_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem);
 
+//! The flow curve that gives the lever rule's gdot_0 (stack.lever_reference).
+//!   single   the single-interface (tier-1, N = 1) curve, averaged over the stack's landscapes;
+//!   coupled  the homogeneous state of the coupled stack: stack.reference_layers interfaces with
+//!            the stack's coupling, each on its own spring at gdot (DriveKind::parallel), so every
+//!            interface slides with its neighbours at the imposed rate and no band can form.
+enum class LeverReference { single, coupled };
+
 struct FlowCurveParams {
   std::vector<double> rates;
   int single_rates = 24;
   double single_strain = 100.0;
+  //! landscapes of the stack (layers 0..L-1) averaged in the single-interface curve; 0: all N
+  int single_landscapes = 0;
+  //! extra rates of the reference curve around its minimum and around the crossing of sigma_0
+  int refine = 16;
+  LeverReference reference = LeverReference::single;
+  int reference_layers = 32;  //!< coupled reference: interfaces of the parallel-driven stack
   //! false: every rate from the same fresh start, in parallel; true: one stack swept through the
   //! rates in the order given, each from the state of the last (a rate ramp; serial)
   bool continuation = false;
@@ -90,31 +105,40 @@ struct SinglePoint {
 struct LeverRule {
   bool ok = false;
   double sigma_0 = 0.0;      //!< plateau stress of the band regime
-  double gdot_0 = 0.0;       //!< rate of the single-interface rising branch at sigma_0
-  double gdot_min = 0.0;     //!< rate of the single-interface flow-curve minimum
+  double gdot_0 = 0.0;       //!< rate of the reference curve's rising branch at sigma_0
+  double gdot_min = 0.0;     //!< rate of the reference curve's minimum
   double sigma_min = 0.0;
   int band_points = 0;       //!< stack rates used for sigma_0
 };
 
 struct FlowCurveResult {
   std::vector<RunResult> points;     //!< per stack rate (no per-frame profiles)
-  std::vector<SinglePoint> single;   //!< single-interface flow curve (tier 1, N = 1)
-  LeverRule lever;
+  std::vector<SinglePoint> single;   //!< single-interface flow curve (tier 1, N = 1), by rate
+  std::vector<SinglePoint> coupled;  //!< the coupled reference curve (empty unless asked for), by rate
+  LeverRule lever;                   //!< from the chosen reference curve
+  LeverRule lever_single;            //!< from the single-interface curve (the same as lever for single)
   double wall_seconds = 0.0;         //!< of the stack sweep alone
   double single_wall_seconds = 0.0;
 };
 
-//! The single-interface flow curve through tier 1's driver (pt::flow_curve, exact solver) on
-//! landscape root.split(0), the stack's layer-0 landscape, with the stack's interface parameters.
-//! `minimum` (optional) receives tier 1's estimate of the curve's minimum (pt::find_minimum).
+//! The single-interface flow curve through tier 1's driver (pt::flow_curve, exact solver) with
+//! the stack's interface parameters, pooled over the landscapes root.split(0..landscapes-1) (the
+//! stack's layers 0..landscapes-1), `strain` wells each. `min_rate`/`min_sigma` (optional)
+//! receive tier 1's estimate of the curve's minimum (pt::find_minimum; 0 if not reentrant).
 std::vector<SinglePoint> single_interface_curve(const StackParams& stack, const std::vector<double>& rates,
                                                 double strain, const core::RandomStream& root,
-                                                double* min_rate = nullptr, double* min_sigma = nullptr);
+                                                double* min_rate = nullptr, double* min_sigma = nullptr,
+                                                int landscapes = 1);
+//! The coupled reference curve: run_stack of the stack with DriveKind::parallel and
+//! min(N, layers) interfaces at each rate (the run parameters of the sweep).
+std::vector<SinglePoint> coupled_interface_curve(const StackParams& stack, const SolverParams& solver,
+                                                 const RunParams& run, const std::vector<double>& rates,
+                                                 int layers, const core::RandomStream& root);
 //! gdot_0 from the single curve and the stack points (see the header); min_rate / min_sigma:
 //! the single curve's minimum if known (else the lowest point is used). A stack point counts as
-//! band regime when its windowed band (window_*) is narrower than the stack with at most 1.5
-//! clusters on average, and its largest stress drop is below a tenth of its mean stress (no
-//! stick-slip).
+//! band regime when its sliding layers (window_sliding) are at least one and fewer than the
+//! stack, in one band or several, and its largest stress drop is below a tenth of its mean
+//! stress (no stick-slip).
 LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers,
                      double min_rate = 0.0, double min_sigma = 0.0);
 

@@ -23,6 +23,7 @@ void StackParams::validate(const std::string& p) const {
   interface.validate(p);
   require(std::isfinite(coupling) && coupling >= 0, p + "coupling", coupling, "must be >= 0");
   require(std::isfinite(initial_age) && initial_age >= 0, p + "initial_age", initial_age, "must be >= 0");
+  require(weak_layers >= 0 && weak_layers <= layers, p + "weak_layers", weak_layers, "must be in [0, layers]");
   require(rejuvenation >= 0 && rejuvenation <= 1, p + "rejuvenation", rejuvenation, "must be in [0, 1]");
   require(std::isfinite(creep_rejuvenation) && creep_rejuvenation >= 0, p + "creep_rejuvenation",
           creep_rejuvenation, "must be >= 0");
@@ -43,7 +44,7 @@ LayerStack::LayerStack(const StackParams& params, double rate, const core::Rando
   for (int i = 0; i < n_; ++i)
     layers_.emplace_back(params.interface.landscape, params.interface.aging, root.split(std::uint64_t(i)));
   if (params.initial_age > 0)
-    for (auto& l : layers_) l.place(0, -params.initial_age);
+    for (int i = params.weak_layers; i < n_; ++i) layers_[std::size_t(i)].place(0, -params.initial_age);
   mdiag_.assign(std::size_t(n_), 1.0 + 2.0 * eta_);
   mobility_.factor(n_, mdiag_.data(), eta_, 0.0);
   tmp_.assign(std::size_t(2 * n_), 0.0);
@@ -52,7 +53,7 @@ LayerStack::LayerStack(const StackParams& params, double rate, const core::Rando
 std::vector<double> LayerStack::initial_state() const {
   std::vector<double> y(std::size_t(state_size()), 0.0);
   if (age_states_)
-    for (int i = 0; i < n_; ++i) y[std::size_t(n_ + i)] = params_.initial_age;
+    for (int i = params_.weak_layers; i < n_; ++i) y[std::size_t(n_ + i)] = params_.initial_age;
   return y;
 }
 
@@ -89,17 +90,19 @@ double LayerStack::sigma(double t, const double* x) const {
 }
 
 void LayerStack::forces(double t, const double* x, double* f) const {
-  const double s = sigma(t, x);
+  // the drive's stress on layer i: s + p x_i (series: s = sigma, p = 0; parallel: k0 (U/N - x_i))
+  const bool par = params_.drive == DriveKind::parallel;
+  const double s = par ? k0_ * drive(t) / double(n_) : sigma(t, x), p = par ? -k0_ : 0.0;
   if (age_states_) {
     // G from the age states, through tier 1's landscape (the same force law as Interface::force)
     for (int i = 0; i < n_; ++i) {
       const auto& l = layers_[std::size_t(i)];
-      f[i] = l.landscape().force(l.well(), x[i], g_state(i, x[n_ + i])) + s;
+      f[i] = l.landscape().force(l.well(), x[i], g_state(i, x[n_ + i])) + s + p * x[i];
     }
     return;
   }
   const double tc = clock(t);
-  for (int i = 0; i < n_; ++i) f[i] = layers_[std::size_t(i)].force(tc, x[i]) + s;
+  for (int i = 0; i < n_; ++i) f[i] = layers_[std::size_t(i)].force(tc, x[i]) + s + p * x[i];
 }
 
 void LayerStack::velocity(double t, const double* x, double* v) const {
@@ -156,8 +159,10 @@ void LayerStack::age_slopes(double t, const double* y, double* d, double* r) con
 }
 
 void LayerStack::factor_newton(double gamma, const double* s, PeriodicTridiagonal& solver) const {
-  for (int i = 0; i < n_; ++i) tmp_[std::size_t(i)] = 1.0 + 2.0 * eta_ - gamma * s[i];
-  solver.factor(n_, tmp_.data(), eta_, gamma * k0_ / double(n_));
+  const bool par = params_.drive == DriveKind::parallel;
+  const double d = par ? gamma * k0_ : 0.0;  // parallel: each spring on its own diagonal
+  for (int i = 0; i < n_; ++i) tmp_[std::size_t(i)] = 1.0 + 2.0 * eta_ - gamma * s[i] + d;
+  solver.factor(n_, tmp_.data(), eta_, par ? 0.0 : gamma * k0_ / double(n_));
 }
 
 void LayerStack::apply_mobility_matrix(const double* r, double* y) const {
@@ -188,12 +193,14 @@ void LayerStack::dense_jacobian(double t, const double* x, double* jac) const {
     }
     return;
   }
-  // J = M^{-1} (diag(s) - (k0/N) 1 1^T), column j = M^{-1} (s_j e_j - k0/N 1).
+  // J = M^{-1} (diag(s) - (k0/N) 1 1^T), column j = M^{-1} (s_j e_j - k0/N 1);
+  // parallel drive: J = M^{-1} (diag(s) - k0 I).
   std::vector<double> s(static_cast<std::size_t>(n_)), col(static_cast<std::size_t>(n_));
   force_slopes(t, x, s.data());
-  const double c = k0_ / double(n_);
+  const bool par = params_.drive == DriveKind::parallel;
+  const double c = par ? 0.0 : k0_ / double(n_), cd = par ? k0_ : 0.0;
   for (int j = 0; j < n_; ++j) {
-    for (int i = 0; i < n_; ++i) col[std::size_t(i)] = (i == j ? s[std::size_t(j)] : 0.0) - c;
+    for (int i = 0; i < n_; ++i) col[std::size_t(i)] = (i == j ? s[std::size_t(j)] - cd : 0.0) - c;
     if (eta_ != 0.0 && n_ > 1) mobility_.solve(col.data(), col.data());
     for (int i = 0; i < n_; ++i) jac[std::size_t(i) + std::size_t(n_) * std::size_t(j)] = col[std::size_t(i)];
   }
@@ -236,8 +243,11 @@ std::string default_toml() {
 layers = 64              # number of interfaces N, >= 1
 coupling_kind = "viscous"  # viscous: eta couples adjacent slip rates | rejuvenation: a crossing rewinds the neighbours' clocks
 coupling = 3.0           # viscous: eta >= 0; rejuvenation: c in [0, 1] (age -> (1 - c) age); 0 = mean field
+drive = "series"         # series: one spring on the stack, one shared stress (the model) | parallel: each
+                         # interface on its own spring k0 at gdot (the homogeneous state: no band can form)
 rejuvenation = 0.0       # with viscous coupling: also rewind the neighbours' clocks at a crossing, age -> (1 - c) age, c in [0, 1]
 initial_age = 1000.0     # age of every well at t = 0, >= 0: 0 = fresh wells (tier 1's start), large = an aged sample
+weak_layers = 0          # layers 0..weak_layers-1 start fresh (age 0) instead: a weak zone that seeds one band, in [0, layers]
 creep_rejuvenation = 0.0 # b >= 0: slip of the neighbours rejuvenates a layer's age (slip-law-like state),
                          # d tau_i/dt = 1 - b tau_i (|v_(i-1)| + |v_(i+1)|), tau_i = 0 at a new well; 0 = off
 creep_self = 0.0         # b_s >= 0: a layer's own slip rejuvenates its age (Dieterich's aging law),
@@ -269,8 +279,13 @@ rate_max = 2.5
 rate_points = 8
 sweep = "independent"    # independent: each rate from the start, in parallel | continuation: one stack ramped through the rates in order
 blocks = 16              # blocks for the standard error of the mean, >= 2
-single_rates = 24        # rates of the single-interface (N = 1) flow curve for the lever rule, >= 2
-single_strain = 100.0    # strain per single-interface rate, > 0
+single_rates = 24        # rates of the reference flow curve for the lever rule (over rate_min/3 .. rate_max*3), >= 2
+single_strain = 100.0    # strain (wells) per single-interface rate and landscape, > 0
+single_landscapes = 0    # the stack's landscapes (layers 0..L-1) pooled in the single-interface curve, >= 0; 0 = all N
+refine = 16              # extra reference-curve rates around its minimum and around the crossing of sigma_0, >= 0
+lever_reference = "single" # gdot_0 from: single (the tier-1 curve) | coupled (the stack's homogeneous state: each
+                           # interface on its own spring at gdot, with the coupling; no band can form)
+reference_layers = 32    # coupled reference: interfaces of that homogeneous stack, >= 1 (runs as long as the sweep's)
 # stack stop: drive into a band, stop the drive, keep aging (and the frozen-aging control).
 stop_rate = 0.3          # drive rate before the stop, > 0
 stop_strain = 30.0       # strain driven before the stop, > 0
@@ -291,7 +306,11 @@ StackParams stack_from_config(const core::Config& cfg) {
   p.layers = int(layers);
   p.coupling_kind = parse_coupling(cfg.get_string("stack.coupling_kind"));
   p.coupling = cfg.get_double("stack.coupling");
+  p.drive = core::choice("stack.drive", cfg.get_string("stack.drive"), {"series", "parallel"}) == 0
+                ? DriveKind::series
+                : DriveKind::parallel;
   p.initial_age = cfg.get_double("stack.initial_age");
+  p.weak_layers = int(std::clamp<std::int64_t>(cfg.get_int("stack.weak_layers"), -1, 2000000));
   p.rejuvenation = cfg.get_double("stack.rejuvenation");
   p.creep_rejuvenation = cfg.get_double("stack.creep_rejuvenation");
   p.creep_self = cfg.get_double("stack.creep_self");

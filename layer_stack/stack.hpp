@@ -50,14 +50,24 @@ enum class CouplingKind { viscous, rejuvenation };
 std::string to_string(CouplingKind k);
 CouplingKind parse_coupling(const std::string& name, const std::string& key = "stack.coupling_kind");
 
+//! How the drive reaches the interfaces. series: one spring on the whole stack, one shared stress
+//! sigma = (k0/N)(U - X) (the model). parallel: each interface on its own spring,
+//! sigma_i = k0 (U/N - x_i), every interface driven at gdot: the homogeneous state of the coupled
+//! stack, kept homogeneous (no band can form). Its flow curve is the single-interface flow curve of
+//! an interface inside the stack, coupling included: the reference curve of the lever rule.
+//! The reported sigma is the mean stress (k0/N)(U - X) in both cases.
+enum class DriveKind { series, parallel };
+
 //! The stack: N interfaces with the tier-1 per-interface parameters, and the coupling.
 struct StackParams {
   int layers = 64;
   pt::ModelParams interface;       //!< k0, landscape and aging law of every interface (tier 1)
   CouplingKind coupling_kind = CouplingKind::viscous;
+  DriveKind drive = DriveKind::series;
   double coupling = 1.0;           //!< eta (viscous, >= 0) or c (rejuvenation, in [0, 1])
   double rejuvenation = 0.0;       //!< with viscous coupling: an additional rejuvenation strength c in [0, 1]
   double initial_age = 0.0;        //!< age of every well at t = 0 (0: fresh, as tier 1; large: an aged sample)
+  int weak_layers = 0;             //!< layers 0..weak_layers-1 start fresh (age 0): a weak zone that seeds one band
   double creep_rejuvenation = 0.0; //!< b >= 0: d tau_i/dt = 1 - b tau_i (|v_{i-1}| + |v_{i+1}|) (0: off)
   double creep_self = 0.0;         //!< b_s >= 0: adds - b_s tau_i |v_i| (own slip: Dieterich's aging law)
   double creep_eps = 1e-6;         //!< eps > 0 of the smooth |v| = sqrt(v^2 + eps^2) - eps
@@ -89,7 +99,7 @@ class LayerStack {
   double drive(double t) const { return u0_ + double(n_) * rate_ * (t - t_drive_); }
   //! Changes the drive rate at time t (U stays continuous): gdot = 0 stops the drive.
   void set_rate(double t, double rate);
-  //! sigma = (k0/N) (U(t) - sum x).
+  //! sigma = (k0/N) (U(t) - sum x): the shared stress (series drive), the mean stress (parallel).
   double sigma(double t, const double* x) const;
   //! Stops every aging clock at t (tau(t) = min(t, t_freeze)).
   void freeze_aging(double t) { t_freeze_ = t; }
@@ -121,7 +131,8 @@ class LayerStack {
   //! With age states: writes the ages of y into the interfaces (entry time = clock(t) - tau_i), so
   //! that g(i, t) and layer(i).t_entry() describe the state at t.
   void sync_ages(double t, const double* y);
-  //! Factorises A = M - gamma diag(s) + gamma (k0/N) 1 1^T into `solver` (s from force_slopes).
+  //! Factorises A = M - gamma diag(s) + gamma (k0/N) 1 1^T into `solver` (s from force_slopes);
+  //! with the parallel drive the last term is gamma k0 I.
   void factor_newton(double gamma, const double* s, PeriodicTridiagonal& solver) const;
   //! r -> M r (the Newton system of v = M^{-1} f is A z = M r).
   void apply_mobility_matrix(const double* r, double* y) const;

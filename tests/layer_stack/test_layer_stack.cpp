@@ -353,7 +353,95 @@ TEST(Params, BadValuesAreRejectedWithTheKeyNamed) {
   EXPECT_NE(error_of({"stack.creep_self=-0.5"}).find("stack.creep_self"), std::string::npos);
   EXPECT_NE(error_of({"stack.creep_eps=0"}).find("stack.creep_eps"), std::string::npos);
   EXPECT_NE(error_of({"aging.tau=-1"}).find("aging.tau"), std::string::npos);
+  EXPECT_NE(error_of({"stack.drive=diagonal"}).find("stack.drive"), std::string::npos);
+  EXPECT_NE(error_of({"stack.weak_layers=65"}).find("stack.weak_layers"), std::string::npos);
+  EXPECT_NE(error_of({"stack.lever_reference=mine"}).find("stack.lever_reference"), std::string::npos);
+  EXPECT_NE(error_of({"stack.reference_layers=0"}).find("stack.reference_layers"), std::string::npos);
+  EXPECT_NE(error_of({"stack.refine=-1"}).find("stack.refine"), std::string::npos);
+  EXPECT_NE(error_of({"stack.single_landscapes=-2"}).find("stack.single_landscapes"), std::string::npos);
   EXPECT_THROW(ls::LayerStack(small_stack(4, 1.0), -1.0, core::RandomStream(1)), core::Error);
+  auto par = small_stack(4, 1.0);
+  par.drive = ls::DriveKind::parallel;  // the stop protocol needs the series drive
+  EXPECT_THROW(ls::stop_protocol(par, ls::SolverParams{}, ls::StopParams{}, 0.5, false, core::RandomStream(1)),
+               core::Error);
+}
+
+// ---- the parallel drive (the homogeneous reference) and the weak zone ----------------------------
+
+TEST(ParallelDrive, WithoutCouplingEveryLayerIsTierOneOnItsLandscape) {
+  // each interface on its own spring at gdot and no coupling: layer i follows the tier-1
+  // equation on landscape root.split(i); layer 0 is checked against the N = 1 stack (tier 1)
+  auto sp = small_stack(3, 0.0);
+  sp.drive = ls::DriveKind::parallel;
+  ls::SolverParams so;
+  so.rtol = 1e-10, so.atol = 1e-12;
+  const core::RandomStream root(11);
+  ls::LayerStack m(sp, 0.5, root);
+  auto integ = ls::make_integrator(m, so);
+  integ->advance_to(80.0);
+  EXPECT_GT(m.crossings(), 30);
+  // layer 0 against tier 1 on root.split(0): the N = 1 stack of the same root
+  ls::StackParams one = sp;
+  one.layers = 1;
+  one.drive = ls::DriveKind::series;
+  ls::LayerStack m1(one, 0.5, root);
+  auto i1 = ls::make_integrator(m1, so);
+  i1->advance_to(80.0);
+  EXPECT_EQ(m1.layer(0).index(), m.layer(0).index());
+  EXPECT_NEAR(i1->x()[0], integ->x()[0], 1e-6);
+  // and the stress the parallel stack reports is the mean of the springs' stresses
+  double mean = 0.0;
+  for (int i = 0; i < 3; ++i) mean += 0.3 * (0.5 * 80.0 - integ->x()[std::size_t(i)]) / 3.0;
+  EXPECT_NEAR(m.sigma(80.0, integ->x().data()), mean, 1e-12);
+}
+
+TEST(ParallelDrive, StructuredNewtonMatchesDenseWithViscousCoupling) {
+  auto sp = small_stack(8, 2.0);
+  sp.drive = ls::DriveKind::parallel;
+  ls::SolverParams cv;
+  cv.rtol = 1e-10, cv.atol = 1e-12;
+  ls::SolverParams dense = cv;
+  dense.kind = ls::SolverKind::cvode_dense;
+  auto run = [&](const ls::SolverParams& so, std::int64_t& crossings) {
+    ls::LayerStack m(sp, 0.4, core::RandomStream(7));
+    auto integ = ls::make_integrator(m, so);
+    integ->advance_to(60.0);
+    crossings = m.crossings();
+    return integ->x();
+  };
+  std::int64_t c1 = 0, c2 = 0;
+  const auto a = run(cv, c1), b = run(dense, c2);
+  EXPECT_EQ(c1, c2);
+  EXPECT_GT(c1, 20);
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(a[std::size_t(i)], b[std::size_t(i)], 1e-6);
+}
+
+TEST(WeakZone, OnlyTheWeakLayersStartFresh) {
+  auto sp = small_stack(8, 1.0);
+  sp.initial_age = 500.0;
+  sp.weak_layers = 3;
+  const ls::LayerStack m(sp, 0.3, core::RandomStream(2));
+  for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(m.layer(i).t_entry(), i < 3 ? 0.0 : -500.0) << i;
+  // with age states the same ages start the ODE
+  sp.age_states = true;
+  const ls::LayerStack ms(sp, 0.3, core::RandomStream(2));
+  const auto y = ms.initial_state();
+  for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(y[std::size_t(8 + i)], i < 3 ? 0.0 : 500.0) << i;
+}
+
+TEST(FlowCurve, ReferenceCurvesAreRefinedAndSorted) {
+  auto sp = small_stack(4, 0.0);
+  sp.coupling_kind = ls::CouplingKind::rejuvenation;
+  const ls::RunParams rp{.strain = 10.0, .transient_strain = 2.0, .samples = 200, .frames = 10, .band_window = 2};
+  ls::FlowCurveParams fp{.rates = {0.4, 2.0}, .single_rates = 6, .single_strain = 64, .refine = 4,
+                         .reference = ls::LeverReference::coupled, .reference_layers = 2};
+  const auto r = ls::flow_curve(sp, ls::SolverParams{}, rp, fp, core::RandomStream(3));
+  for (const auto* c : {&r.single, &r.coupled}) {
+    ASSERT_GE(c->size(), 6u);
+    EXPECT_LE(c->size(), 6u + 8u);
+    for (std::size_t i = 1; i < c->size(); ++i) EXPECT_LT((*c)[i - 1].rate, (*c)[i].rate);
+  }
+  EXPECT_GE(r.single.size(), 10u);  // the aging curve is reentrant over [0.13, 6]: its minimum got 4 more rates
 }
 
 // ---- creep rejuvenation: the ages as ODE states ------------------------------------------------
@@ -514,4 +602,16 @@ TEST(StopProtocol, AftershockSceneIsAValidConfig) {
   EXPECT_EQ(stop.rest_rate, 0.01);
   ls::LayerStack m(sp, stop.rate, core::RandomStream(1));
   EXPECT_TRUE(m.age_states());
+}
+
+TEST(FlowCurve, LeverRuleSceneIsAValidConfig) {
+  auto cfg = core::Config::from_defaults(ls::default_toml());
+  cfg.merge_file(std::string(AGINGSHEAR_TEST_DATA) + "/../../scenes/stack_lever_rule.toml");
+  const auto sp = ls::stack_from_config(cfg);
+  const auto fc = ls::flowcurve_from_config(cfg);
+  EXPECT_EQ(sp.layers, 128);
+  EXPECT_EQ(sp.coupling_kind, ls::CouplingKind::rejuvenation);
+  EXPECT_EQ(fc.reference, ls::LeverReference::coupled);
+  ASSERT_EQ(fc.rates.size(), 8u);
+  EXPECT_NEAR(fc.rates.back() / fc.rates.front(), 10.0, 1e-12);  // exactly a decade
 }
