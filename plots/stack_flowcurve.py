@@ -17,6 +17,21 @@ sg = read_csv(os.path.join(d, "single_flowcurve.csv"))
 cp_path = os.path.join(d, "coupled_flowcurve.csv")
 cp = read_csv(cp_path) if os.path.exists(cp_path) else None
 rate = np.array(fc["rate"])
+
+
+def rate_axis(a, title, ylabel=None, logy=True):
+    """The common frame of the panels against the imposed rate."""
+    a.set_xscale("log")
+    if logy:
+        a.set_yscale("log")
+    a.set_xlabel("imposed rate gdot")
+    if ylabel:
+        a.set_ylabel(ylabel)
+    a.legend(fontsize=7)
+    a.grid(alpha=0.3, which="both")
+    a.set_title(title)
+
+
 fig, ax = plt.subplots(1, 4, figsize=(20, 4.4))
 ax[0].errorbar(sg["sigma_mean"], sg["rate"], xerr=sg["sigma_std"], fmt="s-", ms=3, color="0.5", alpha=0.7,
                label="single interface (tier 1, N = 1)")
@@ -44,26 +59,15 @@ if g0 > 0:
     if g0s > 0 and abs(g0s - g0) > 1e-9 * g0:
         ax[1].plot(rr, np.minimum(n * rr / g0s, n), ":", color="0.4",
                    label=f"lever rule from the single interface, gdot_0 = {g0s:.4g}")
-ax[1].set_xscale("log")
-ax[1].set_yscale("log")
-ax[1].set_xlabel("imposed rate gdot")
-ax[1].set_ylabel("layers")
 ax[1].axhline(n, color="0.6", lw=0.8)
-ax[1].legend(fontsize=7)
-ax[1].grid(alpha=0.3, which="both")
-ax[1].set_title("shear band width: the lever rule")
+rate_axis(ax[1], "shear band width: the lever rule", "layers")
 
 ax[2].plot(rate, fc["band_rate"], "o-", label="slip rate inside the band")
 ax[2].plot(rate, fc["drop_max"], "v-", label="largest stress drop")
 ax[2].plot(rate, fc["clusters"], "x", label="clusters of sliding layers")
 if g0 > 0:
     ax[2].axhline(g0, ls="--", color="r", lw=1, label="gdot_0")
-ax[2].set_xscale("log")
-ax[2].set_yscale("log")
-ax[2].set_xlabel("imposed rate gdot")
-ax[2].legend(fontsize=7)
-ax[2].grid(alpha=0.3, which="both")
-ax[2].set_title("band rate, stress drops, clusters")
+rate_axis(ax[2], "band rate, stress drops, clusters")
 # the lever rule's test: sliding layers minus the prediction, in layers (within one layer: shaded)
 ax[3].axhspan(-1, 1, color="0.9", label="within one layer")
 ax[3].axhline(0, color="0.5", lw=0.8)
@@ -73,10 +77,5 @@ if g0 > 0:
     if g0s > 0 and abs(g0s - g0) > 1e-9 * g0:
         ax[3].plot(rate, np.array(fc["window_sliding"]) - np.minimum(n * rate / g0s, n), "o:", mfc="none",
                    color="0.4", label=f"sliding (windows) - N gdot / {g0s:.4g} (single interface)")
-ax[3].set_xscale("log")
-ax[3].set_xlabel("imposed rate gdot")
-ax[3].set_ylabel("layers")
-ax[3].legend(fontsize=7)
-ax[3].grid(alpha=0.3, which="both")
-ax[3].set_title("sliding layers minus the lever rule")
+rate_axis(ax[3], "sliding layers minus the lever rule", "layers", logy=False)
 save(fig, os.path.join(d, "stack_flowcurve.png"))
