@@ -355,7 +355,8 @@ FlowCurveResult flow_curve(const StackParams& sp, const SolverParams& solver, co
   res.wall_seconds = std::chrono::duration<double>(w1 - w0).count();
   const double lo = *std::min_element(sweep.rates.begin(), sweep.rates.end());
   const double hi = *std::max_element(sweep.rates.begin(), sweep.rates.end());
-  const int landscapes = sweep.single_landscapes > 0 ? std::min(sweep.single_landscapes, sp.layers) : sp.layers;
+  const int landscapes =  // 0: every layer's, capped (256 landscapes pin the curve to ~0.1 %)
+      sweep.single_landscapes > 0 ? std::min(sweep.single_landscapes, sp.layers) : std::min(sp.layers, 256);
   RunParams ref_run = run;
   ref_run.keep_profile = false;
   // A reference curve at `rates`: single interface (tier 1) or the coupled homogeneous stack.

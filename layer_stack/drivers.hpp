@@ -86,7 +86,8 @@ struct FlowCurveParams {
   std::vector<double> rates;
   int single_rates = 24;
   double single_strain = 100.0;
-  //! landscapes of the stack (layers 0..L-1) averaged in the single-interface curve; 0: all N
+  //! landscapes of the stack (layers 0..L-1) averaged in the single-interface curve; 0: all N,
+  //! at most 256
   int single_landscapes = 0;
   //! extra rates of the reference curve around its minimum and around the crossing of sigma_0
   int refine = 16;

@@ -281,7 +281,7 @@ sweep = "independent"    # independent: each rate from the start, in parallel | 
 blocks = 16              # blocks for the standard error of the mean, >= 2
 single_rates = 24        # rates of the reference flow curve for the lever rule (over rate_min/3 .. rate_max*3), >= 2
 single_strain = 100.0    # strain (wells) per single-interface rate and landscape, > 0
-single_landscapes = 0    # the stack's landscapes (layers 0..L-1) pooled in the single-interface curve, >= 0; 0 = all N
+single_landscapes = 0    # the stack's landscapes (layers 0..L-1) pooled in the single-interface curve, >= 0; 0 = all N (at most 256)
 refine = 16              # extra reference-curve rates around its minimum and around the crossing of sigma_0, >= 0
 lever_reference = "single" # gdot_0 from: single (the tier-1 curve) | coupled (the stack's homogeneous state: each
                            # interface on its own spring at gdot, with the coupling; no band can form)
