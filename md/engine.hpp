@@ -135,10 +135,18 @@ class Engine {
   const aging::Aging& aging() const { return aging_; }
   void set_aging(const aging::Aging& a) { aging_ = a; }
   const Particles& particles() const { return p_; }
-  Particles& mutable_particles() { return p_; }
+  //! For edits between steps; discards the drift that the last step precomputed for the next
+  //! (so edit through the reference before the next step(), not later).
+  Particles& mutable_particles() {
+    drifted_ahead_ = false;
+    return p_;
+  }
   const LeesEdwardsBox& box() const { return box_; }
   //! Sets the strain rate (the velocity jump follows at once).
-  void set_rate(double rate) { box_.rate = rate; }
+  void set_rate(double rate) {
+    box_.rate = rate;
+    drifted_ahead_ = false;
+  }
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   double strain() const { return strain_; }  //!< int gdot dt since construction
@@ -174,7 +182,8 @@ class Engine {
   void build_list(bool sort);
   struct ForcePass;  // engine.cpp
   ForcePass begin_forces(bool kick, bool stress);
-  void run_forces(ForcePass& f);
+  struct Team;  // engine.cpp
+  void run_forces(ForcePass& f, Team& team);
   void end_forces(const ForcePass& f);
   void compute_forces_and_kick(bool kick, bool stress = true);
   bool needs_rebuild(double max_disp2) const;
@@ -198,7 +207,21 @@ class Engine {
   // pair forces, for the deterministic Newton-third-law gather
   std::vector<std::int32_t> rev_start_, rev_;
   std::vector<double> pfx_, pfy_;
+  // per block of kBlock particles: the lowest particle owning an entry that names one of them
+  // (which blocks a thread may gather before the threads below it finish their pair pass)
+  std::vector<std::int32_t> block_min_owner_;
   double aging_clock_ = 0.0;  //!< advances by dt per step unless aging is frozen
+  // Without a barostat, the gather loop of a step also does the next step's half kick and drift
+  // (one barrier fewer per step): into these arrays, swapped into p_ (and refx_, refy_) by the
+  // next step. Valid while drifted_ahead_; anything that changes the drift's inputs between
+  // steps (parameters, rate, particles, a force pass without kick) clears it. Not state: a
+  // step without it drifts in place, with the same operations.
+  struct DriftAhead {
+    std::vector<double> x, y, vx, vy, refx, refy;
+    double max_move2 = 0.0, max_disp2 = 0.0;  // the drift's maxima (as the drift loop reduces them)
+  };
+  DriftAhead ahead_;
+  bool drifted_ahead_ = false;
   // Verlet bookkeeping: reference positions advected by the affine flow since the last build
   std::vector<double> refx_, refy_;
   double strain_since_build_ = 0.0;

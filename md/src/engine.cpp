@@ -2,12 +2,14 @@
 #include "md/engine.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <thread>
 
 #include "core/threads.hpp"
 #include "md/fast_log.hpp"
@@ -96,6 +98,7 @@ Engine::Engine(Params params, aging::Aging aging, Particles particles, LeesEdwar
 void Engine::set_params(const Params& p) {
   const bool cutoff_changed = p.skin != params_.skin;
   params_ = p;
+  drifted_ahead_ = false;  // dt or the barostat may have changed
   if (cutoff_changed) build_list(true);
 }
 
@@ -286,7 +289,16 @@ void Engine::build_reverse() {
   rev_.resize(nbr_.size());
   std::vector<std::int32_t>& fill = scratch_.fill;
   fill.assign(rev_start_.begin(), rev_start_.end() - 1);
-  for (std::size_t e = 0; e < nbr_.size(); ++e) rev_[fill[nbr_[e]]++] = static_cast<std::int32_t>(e);
+  // by owner, in entry order; block_min_owner_: the lowest owner of an entry naming the block
+  const std::size_t nb = (n + kBlock - 1) / kBlock;
+  block_min_owner_.assign(nb, std::numeric_limits<std::int32_t>::max());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int32_t e = nbr_start_[i]; e < nbr_start_[i + 1]; ++e) {
+      const std::int32_t j = nbr_[e];
+      rev_[fill[j]++] = e;
+      std::int32_t& m = block_min_owner_[j / kBlock];
+      m = std::min(m, static_cast<std::int32_t>(i));
+    }
   pfx_.resize(nbr_.size());  // every entry is written by the force pass before it is read
   pfy_.resize(nbr_.size());
 }
@@ -308,7 +320,42 @@ struct BlockSums {
   double kxx = 0, kxy = 0, kyy = 0, ke = 0;   // kinetic (second half kick)
   double min_ratio2 = 1.0;  // 0 if a contact has d < md.min_distance_ratio S, else 1
   std::int64_t contacts = 0;  // full list: twice
+  double move2 = 0, disp2 = 0;              // the maxima of Drift over the block: this step's
+  double ahead_move2 = 0, ahead_disp2 = 0;  // drift, and the next step's when done ahead
   char pad[64];
+};
+
+// The first half of velocity Verlet for one particle: half kick, drift, affine scaling (sx, sy:
+// the barostat's), wrap into the cell after this step's offset advance; the reference point is
+// advected with the affine flow and shifted with the particle. Reads `from`, writes `to` (the same
+// arrays for the drift in place, the DriftAhead arrays for the drift done ahead). move2 and disp2
+// keep the largest |v dt|^2 (+inf for a NaN) and the largest non-affine displacement^2 since the
+// list build, for the move check and the rebuild test.
+struct Drift {
+  struct Arrays {
+    double *x, *y, *vx, *vy, *refx, *refy;
+  };
+  double dt, half, sx, sy, rdt, hly;
+  LeesEdwardsBox box;
+  void operator()(std::size_t i, double fx, double fy, const Arrays& from, const Arrays& to,
+                  double& move2, double& disp2) const {
+    double vx = from.vx[i] + half * fx;
+    double vy = from.vy[i] + half * fy;
+    const double mx = vx * dt, my = vy * dt;
+    const double m2 = mx * mx + my * my;
+    if (!(m2 <= move2)) move2 = std::isnan(m2) ? std::numeric_limits<double>::infinity() : m2;
+    double x = (from.x[i] + mx) * sx, y = (from.y[i] + my) * sy;
+    double ry = from.refy[i] * sy;
+    double rx = from.refx[i] * sx + rdt * (ry - hly);
+    double shx, shy;
+    box.wrap(x, y, vx, shx, shy);
+    rx += shx;
+    ry += shy;
+    to.x[i] = x, to.y[i] = y, to.vx[i] = vx, to.vy[i] = vy;
+    to.refx[i] = rx, to.refy[i] = ry;
+    const double ex = x - rx, ey = y - ry;
+    disp2 = std::max(disp2, ex * ex + ey * ey);
+  }
 };
 
 struct ForceArgs {
@@ -558,6 +605,81 @@ void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& 
 
 }  // namespace
 
+// Synchronisation inside the step's parallel region, without libgomp's barriers: those (and an
+// `omp for`'s implicit one) end in a futex wake-up system call even when no thread sleeps, about
+// 1.5 us on this VM, a few percent of a 2-thread step at N = 3000 each. Here a waiting thread
+// spins on a shared cache line and sleeps in a futex (std::atomic::wait) only after a bounded
+// spin (2^18 pauses, about 5 ms here, like libgomp's default spin; a shorter one, 0.3 ms, let
+// the faster thread fall asleep at N = 30000 when one core ran slower, and lost 5-10 %); a
+// release makes the system call only when a thread sleeps. Sleeping matters on shared cores: a
+// thread waiting for a descheduled partner frees its core. The atomics order the memory: what
+// a thread wrote before wait() or mark_done() is visible to the threads it releases.
+//   wait(nt): a barrier of the whole team of nt threads.
+//   mark_done(t) / wait_done_below(t): thread t has finished its pair pass / wait until every
+//   thread below t has (the gather's dependence, see run_forces).
+struct Engine::Team {
+  struct alignas(64) Word {
+    std::atomic<unsigned> v{0};
+  };
+  Word arrived, generation, sleepers;
+  std::vector<Word> done;
+  explicit Team(int nthreads) : done(static_cast<std::size_t>(nthreads)) {}
+
+  // Returns once w != old.
+  void await(std::atomic<unsigned>& w, unsigned old) {
+    for (unsigned spin = 0; spin < (1u << 18); ++spin) {
+      if (w.load(std::memory_order_acquire) != old) return;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    // seq_cst on both sides: either the releaser sees this sleeper, or this wait sees its store
+    sleepers.v.fetch_add(1);
+    while (w.load() == old) w.wait(old);
+    sleepers.v.fetch_sub(1);
+  }
+  void release(std::atomic<unsigned>& w, unsigned value) {
+    w.store(value);
+    if (sleepers.v.load() != 0) w.notify_all();
+  }
+  void wait(int nt) {
+    if (nt == 1) return;
+    const unsigned gen = generation.v.load(std::memory_order_acquire);
+    if (arrived.v.fetch_add(1, std::memory_order_acq_rel) == static_cast<unsigned>(nt - 1)) {
+      arrived.v.store(0, std::memory_order_relaxed);
+      release(generation.v, gen + 1);
+    } else {
+      await(generation.v, gen);
+    }
+  }
+  void mark_done(int t) { release(done[t].v, 1); }
+  void wait_done_below(int t) {
+    for (int u = 0; u < t; ++u) await(done[u].v, 0);
+  }
+};
+
+namespace {
+// The contiguous blocks [b0, b1) of thread t of nt: every per-particle loop of a step uses this
+// split, so each thread keeps its particles (and their list entries) in its own cache.
+std::pair<std::size_t, std::size_t> block_range(std::size_t nb, int t, int nt) {
+  return {nb * t / nt, nb * (t + 1) / nt};
+}
+int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+int team_size() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+}  // namespace
+
 // One force pass, split so that step() can run it inside the parallel region of the drift:
 // begin_forces (serial: arguments and the per-block sums), run_forces (called by every thread of
 // an enclosing parallel region: orphaned worksharing loops), end_forces (serial: the
@@ -569,6 +691,9 @@ struct Engine::ForcePass {
   std::size_t n = 0, nb = 0;
   double half = 0.0, rate = 0.0, hly = 0.0;
   bool kick = false, stress = true;
+  bool ahead = false;  // the gather loop also drifts the next step (no barostat)
+  Drift next;          // that drift (the cell after the next step's offset advance)
+  Drift::Arrays now, to;  // the particles' arrays, and where the drift ahead writes
 };
 
 Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
@@ -594,15 +719,39 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
   f.half = 0.5 * params_.dt;
   f.rate = box_.rate, f.hly = 0.5 * box_.ly;
   f.kick = kick, f.stress = stress;
+  f.now = {p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), refx_.data(), refy_.data()};
+  // With a barostat the next step's scaling needs this step's full stress (the kinetic part
+  // included), known only after the gather: that step drifts on its own. The drift ahead saves
+  // a barrier but writes six more arrays: on one thread (no barrier to save) it lost 4 %.
+  f.ahead = kick && params_.barostat == Barostat::none && nthreads_for(f.n) > 1;
+  if (f.ahead) {
+    LeesEdwardsBox next = box_;
+    next.advance_offset(params_.dt);  // the same operation as the next step's
+    f.next = Drift{params_.dt, f.half, 1.0, 1.0, box_.rate * params_.dt, f.hly, next};
+    for (auto* v : {&ahead_.x, &ahead_.y, &ahead_.vx, &ahead_.vy, &ahead_.refx, &ahead_.refy})
+      v->resize(f.n);
+    f.to = {ahead_.x.data(), ahead_.y.data(), ahead_.vx.data(), ahead_.vy.data(),
+            ahead_.refx.data(), ahead_.refy.data()};
+  }
   return f;
 }
 
-void Engine::run_forces(ForcePass& f) {
-  const std::size_t n = f.n, nb = f.nb;
+// Called by every thread of the region. The pair pass of a thread's blocks, then its gather. The
+// gather of particle i reads the pair forces of the entries naming i, owned by particles below
+// i, and the pair pass of those owners reads i's position and velocity, which the gather's kick
+// (and drift ahead) overwrites. So a block whose entries are all owned inside the thread's own
+// range (block_min_owner_ >= the range's first particle) is gathered at once; the others (the
+// rows next to the range below, and across the periodic y boundary, the rows named by the first
+// rows) wait until every thread below has finished its pair pass. No thread waits for one above
+// it, and thread 0 never waits. Each block is gathered in particle order and its sums are kept
+// per block, so the order of the blocks changes no bit.
+void Engine::run_forces(ForcePass& f, Team& team) {
+  const std::size_t n = f.n;
+  const int t = thread_id();
+  const auto [b0, b1] = block_range(f.nb, t, team_size());
   const ForceArgs& a = f.a;
   const int mode = f.mode + (f.stress ? 0 : 4);
-#pragma omp for schedule(static)
-  for (std::size_t b = 0; b < nb; ++b) {
+  for (std::size_t b = b0; b < b1; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     BlockSums& s = f.sums[b];
     static thread_local EntryBuffer buf;
@@ -616,18 +765,20 @@ void Engine::run_forces(ForcePass& f) {
       case 6: force_range<2, false>(a, i0, i1, s, buf); break;
       default: force_range<3, false>(a, i0, i1, s, buf); break;
     }
-  }  // implicit barrier: every pair force is stored before the gather
+  }
+  team.mark_done(t);
   const double half = f.half, rate = f.rate, hly = f.hly;
-  const bool kick = f.kick;
-#pragma omp for schedule(static)
-  for (std::size_t b = 0; b < nb; ++b) {
+  const bool kick = f.kick, ahead = f.ahead;
+  const double* __restrict pfx = pfx_.data();
+  const double* __restrict pfy = pfy_.data();
+  // Newton's third law: subtract the pair forces of the entries naming i as partner, in entry
+  // order; then the second half kick (unit mass), the kinetic stress and, without a barostat,
+  // the next step's half kick and drift.
+  auto gather = [&](std::size_t b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     BlockSums& s = f.sums[b];
-    // Newton's third law: subtract the pair forces of the entries naming i as partner, in
-    // entry order; then the second half kick (unit mass) and the kinetic stress.
-    const double* __restrict pfx = pfx_.data();
-    const double* __restrict pfy = pfy_.data();
     double kxx = 0, kxy = 0, kyy = 0;
+    double move2 = 0.0, disp2 = 0.0;
     for (std::size_t i = i0; i < i1; ++i) {
       double gx = 0.0, gy = 0.0;
       for (std::int32_t q = rev_start_[i]; q < rev_start_[i + 1]; ++q) {
@@ -644,9 +795,17 @@ void Engine::run_forces(ForcePass& f) {
       kxx += cx * cx;
       kxy += cx * cy;
       kyy += cy * cy;
+      if (ahead) f.next(i, p_.fx[i], p_.fy[i], f.now, f.to, move2, disp2);
     }
     s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
-  }
+    s.ahead_move2 = move2, s.ahead_disp2 = disp2;
+  };
+  const auto first = static_cast<std::int32_t>(b0 * kBlock);
+  for (std::size_t b = b0; b < b1; ++b)
+    if (block_min_owner_[b] >= first) gather(b);
+  team.wait_done_below(t);
+  for (std::size_t b = b0; b < b1; ++b)
+    if (block_min_owner_[b] < first) gather(b);
 }
 
 void Engine::end_forces(const ForcePass& f) {
@@ -657,7 +816,11 @@ void Engine::end_forces(const ForcePass& f) {
     t.kxx += s.kxx, t.kxy += s.kxy, t.kyy += s.kyy, t.ke += s.ke;
     t.min_ratio2 = std::min(t.min_ratio2, s.min_ratio2);
     t.contacts += s.contacts;
+    t.ahead_move2 = std::max(t.ahead_move2, s.ahead_move2);
+    t.ahead_disp2 = std::max(t.ahead_disp2, s.ahead_disp2);
   }
+  drifted_ahead_ = f.ahead;
+  ahead_.max_move2 = t.ahead_move2, ahead_.max_disp2 = t.ahead_disp2;
   const double inv_a = 1.0 / box_.area();
   const double h = inv_a;  // each pair once (half list)
   if (f.stress) {
@@ -673,8 +836,10 @@ void Engine::end_forces(const ForcePass& f) {
 
 void Engine::compute_forces_and_kick(bool kick, bool stress) {
   ForcePass f = begin_forces(kick, stress);
-#pragma omp parallel num_threads(nthreads_for(f.n))
-  run_forces(f);
+  const int nt = nthreads_for(f.n);
+  Team team(nt);
+#pragma omp parallel num_threads(nt)
+  run_forces(f, team);
   end_forces(f);
   if (stress) stress_step_ = step_;
 }
@@ -710,43 +875,52 @@ void Engine::step(bool need_stress) {
   // The force pass of this step reads the aging clock at t + dt (restored if the step fails).
   const double clock_before = aging_clock_;
   if (!aging_.frozen) aging_clock_ += dt;
-  ForcePass f = begin_forces(true, stress);
 
-  // Half kick, drift, affine scaling, wrap; advect the reference points with the affine flow.
-  // Then, in the same parallel region (one fork/join per step), the force pass, unless the
-  // move check fails or the list must be rebuilt (every thread reads the same reduced maxima
-  // after the drift loop's barrier, so all take the same branch).
+  // Half kick, drift, affine scaling, wrap; advect the reference points with the affine flow:
+  // done by the last step's gather loop when drifted_ahead_ (no barostat, nothing changed since),
+  // else here. Then, in the same parallel region (one fork/join per step), the force pass,
+  // unless the move check fails or the list must be rebuilt (every thread reads the same
+  // maxima, so all take the same branch).
   double max_move2 = 0.0, max_disp2 = 0.0;
-  const LeesEdwardsBox box = box_;
-  const int nt = nthreads_for(n);
-  const std::size_t nb = (n + kBlock - 1) / kBlock;
   const double lim = params_.max_step_move;
-  // Every per-particle loop runs over the same blocks with the same static schedule, so each
-  // thread keeps working on the same particles (their data stay in its core's cache).
+  const auto forces_now = [&] { return max_move2 <= lim * lim && !needs_rebuild(max_disp2); };
+  const int nt = nthreads_for(n);
+  const bool drifted = drifted_ahead_;
+  if (drifted) {
+    p_.x.swap(ahead_.x), p_.y.swap(ahead_.y), p_.vx.swap(ahead_.vx), p_.vy.swap(ahead_.vy);
+    refx_.swap(ahead_.refx), refy_.swap(ahead_.refy);
+    max_move2 = ahead_.max_move2, max_disp2 = ahead_.max_disp2;
+    drifted_ahead_ = false;  // consumed (end_forces sets it again)
+  }
+  ForcePass f = begin_forces(true, stress);  // after the swap: it points into the arrays
+  if (drifted && forces_now()) {
+    Team team(nt);
 #pragma omp parallel num_threads(nt)
-  {
-#pragma omp for schedule(static) reduction(max : max_move2, max_disp2)
-  for (std::size_t b = 0; b < nb; ++b)
-  for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
-    double vx = p_.vx[i] + half * p_.fx[i];
-    double vy = p_.vy[i] + half * p_.fy[i];
-    const double mx = vx * dt, my = vy * dt;
-    const double m2 = mx * mx + my * my;
-    if (!(m2 <= max_move2)) max_move2 = std::isnan(m2) ? std::numeric_limits<double>::infinity() : m2;
-    double x = (p_.x[i] + mx) * sx, y = (p_.y[i] + my) * sy;
-    double ry = refy_[i] * sy;
-    double rx = refx_[i] * sx + rdt * (ry - hly);
-    double shx, shy;
-    box.wrap(x, y, vx, shx, shy);
-    rx += shx;
-    ry += shy;
-    p_.x[i] = x, p_.y[i] = y, p_.vx[i] = vx, p_.vy[i] = vy;
-    refx_[i] = rx, refy_[i] = ry;
-    const double ex = x - rx, ey = y - ry;
-    max_disp2 = std::max(max_disp2, ex * ex + ey * ey);
-  }  // implicit barrier: the reduced maxima are visible to every thread
-  if (max_move2 <= lim * lim && !needs_rebuild(max_disp2)) run_forces(f);
-  }  // omp parallel
+    run_forces(f, team);
+  } else if (!drifted) {
+    const Drift drift{dt, half, sx, sy, rdt, hly, box_};
+    const std::size_t nb = f.nb;
+    // Every per-particle loop runs over the same blocks with the same static schedule, so each
+    // thread keeps working on the same particles (their data stay in its core's cache).
+    // The maxima are kept per block and reduced by every thread after the barrier.
+    Team team(nt);
+#pragma omp parallel num_threads(nt)
+    {
+      const auto [b0, b1] = block_range(nb, thread_id(), team_size());
+      for (std::size_t b = b0; b < b1; ++b) {
+        double move2 = 0.0, disp2 = 0.0;
+        for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
+          drift(i, p_.fx[i], p_.fy[i], f.now, f.now, move2, disp2);
+        f.sums[b].move2 = move2, f.sums[b].disp2 = disp2;
+      }
+      team.wait(team_size());
+      double m = 0.0, d = 0.0;
+      for (std::size_t b = 0; b < nb; ++b) m = std::max(m, f.sums[b].move2), d = std::max(d, f.sums[b].disp2);
+#pragma omp single nowait
+      max_move2 = m, max_disp2 = d;
+      if (m <= lim * lim && !needs_rebuild(d)) run_forces(f, team);
+    }
+  }
   if (!(max_move2 <= lim * lim)) {
     aging_clock_ = clock_before;
     throw InstabilityError(
@@ -759,8 +933,9 @@ void Engine::step(bool need_stress) {
   if (needs_rebuild(max_disp2)) {
     build_list(true);
     f = begin_forces(true, stress);  // the arrays were permuted and reallocated
+    Team team(nt);
 #pragma omp parallel num_threads(nt)
-    run_forces(f);
+    run_forces(f, team);
   }
   end_forces(f);
   time_ += dt;
@@ -877,6 +1052,8 @@ double Engine::bytes_per_particle() const {
   const double n = static_cast<double>(std::max<std::size_t>(1, p_.size()));
   double b = 0;
   b += 9.0 * sizeof(double) * p_.x.capacity();  // x y vx vy fx fy radius refx refy
+  for (const auto* v : {&ahead_.x, &ahead_.y, &ahead_.vx, &ahead_.vy, &ahead_.refx, &ahead_.refy})
+    b += sizeof(double) * v->capacity();
   b += sizeof(std::int32_t) * p_.id.capacity() + p_.tracer.capacity();
   b += sizeof(std::int32_t) * (nbr_start_.capacity() + nbr_.capacity() + rev_start_.capacity() + rev_.capacity());
   b += sizeof(double) * (formed_.capacity() + pfx_.capacity() + pfy_.capacity());
