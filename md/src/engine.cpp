@@ -10,6 +10,7 @@
 #include <numeric>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
 #include "core/threads.hpp"
 #include "md/fast_log.hpp"
@@ -774,7 +775,7 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   // Newton's third law: subtract the pair forces of the entries naming i as partner, in entry
   // order; then the second half kick (unit mass), the kinetic stress and, without a barostat,
   // the next step's half kick and drift.
-  auto gather = [&](std::size_t b) {
+  auto gather = [&](std::size_t b, auto drift_ahead) {  // std::bool_constant: two loops
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     BlockSums& s = f.sums[b];
     double kxx = 0, kxy = 0, kyy = 0;
@@ -795,17 +796,22 @@ void Engine::run_forces(ForcePass& f, Team& team) {
       kxx += cx * cx;
       kxy += cx * cy;
       kyy += cy * cy;
-      if (ahead) f.next(i, p_.fx[i], p_.fy[i], f.now, f.to, move2, disp2);
+      if constexpr (decltype(drift_ahead)::value) f.next(i, p_.fx[i], p_.fy[i], f.now, f.to, move2, disp2);
     }
     s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
     s.ahead_move2 = move2, s.ahead_disp2 = disp2;
   };
   const auto first = static_cast<std::int32_t>(b0 * kBlock);
-  for (std::size_t b = b0; b < b1; ++b)
-    if (block_min_owner_[b] >= first) gather(b);
+  auto gather_blocks = [&](bool dependent) {
+    for (std::size_t b = b0; b < b1; ++b)
+      if ((block_min_owner_[b] < first) == dependent) {
+        if (ahead) gather(b, std::true_type{});
+        else gather(b, std::false_type{});
+      }
+  };
+  gather_blocks(false);
   team.wait_done_below(t);
-  for (std::size_t b = b0; b < b1; ++b)
-    if (block_min_owner_[b] < first) gather(b);
+  gather_blocks(true);
 }
 
 void Engine::end_forces(const ForcePass& f) {
