@@ -538,8 +538,10 @@ MD_CLONES int log_zone(int m, const Geometry& g, EntryBuffer& __restrict B) {
 
 // kStress: accumulate the pair stress (off on steps that need no stress; the forces, clocks,
 // contact count and overlap flag are the same bits either way)
+// noinline: inlined into run_forces (all eight instantiations) it made the step 2 % slower on one
+// thread and 4 % on two (measured A/B pairs), presumably by register allocation and code layout.
 template <int kAging, bool kStress>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
-void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
+__attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
   const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
                      a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2,
                      kAging == 1 ? a.g_const : a.log_law.g0, a.log_law.tau0, a.log_tau0};
