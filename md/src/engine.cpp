@@ -770,50 +770,57 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     }
   }
   team.mark_done(t);
-  const double half = f.half, rate = f.rate, hly = f.hly;
-  const bool kick = f.kick, ahead = f.ahead;
-  const double* __restrict pfx = pfx_.data();
-  const double* __restrict pfy = pfy_.data();
   // Newton's third law: subtract the pair forces of the entries naming i as partner, in entry
   // order; then the second half kick (unit mass), the kinetic stress and, without a barostat,
-  // the next step's half kick and drift.
-  auto gather = [&](std::size_t b, auto drift_ahead) {  // std::bool_constant: two loops
-    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
-    BlockSums& s = f.sums[b];
-    double kxx = 0, kxy = 0, kyy = 0;
-    double move2 = 0.0, disp2 = 0.0;
-    for (std::size_t i = i0; i < i1; ++i) {
-      double gx = 0.0, gy = 0.0;
-      for (std::int32_t q = rev_start_[i]; q < rev_start_[i + 1]; ++q) {
-        gx += pfx[rev_[q]];
-        gy += pfy[rev_[q]];
-      }
-      p_.fx[i] -= gx;
-      p_.fy[i] -= gy;
-      if (kick) {
-        p_.vx[i] += half * p_.fx[i];
-        p_.vy[i] += half * p_.fy[i];
-      }
-      const double cx = p_.vx[i] - rate * (p_.y[i] - hly), cy = p_.vy[i];
-      kxx += cx * cx;
-      kxy += cx * cy;
-      kyy += cy * cy;
-      if constexpr (decltype(drift_ahead)::value) f.next(i, p_.fx[i], p_.fy[i], f.now, f.to, move2, disp2);
-    }
-    s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
-    s.ahead_move2 = move2, s.ahead_disp2 = disp2;
-  };
+  // the next step's half kick and drift. Everything the loop reads is copied into locals first:
+  // through the shared ForcePass (or a closure's references) a store of a double might alias
+  // them, and they would be reloaded for every particle.
   const auto first = static_cast<std::int32_t>(b0 * kBlock);
-  auto gather_blocks = [&](bool dependent) {
-    for (std::size_t b = b0; b < b1; ++b)
-      if ((block_min_owner_[b] < first) == dependent) {
-        if (ahead) gather(b, std::true_type{});
-        else gather(b, std::false_type{});
+  auto gather_blocks = [&](bool dependent, auto drift_ahead) {  // std::bool_constant: two loops
+    const double half = f.half, rate = f.rate, hly = f.hly;
+    const bool kick = f.kick;
+    const Drift next = f.next;
+    const Drift::Arrays now = f.now, to = f.to;
+    const double* __restrict pfx = pfx_.data();
+    const double* __restrict pfy = pfy_.data();
+    const std::int32_t *rs = rev_start_.data(), *rv = rev_.data();
+    double *fx = p_.fx.data(), *fy = p_.fy.data(), *vx = p_.vx.data(), *vy = p_.vy.data();
+    const double* y = p_.y.data();
+    for (std::size_t b = b0; b < b1; ++b) {
+      if ((block_min_owner_[b] < first) != dependent) continue;
+      const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+      double kxx = 0, kxy = 0, kyy = 0;
+      double move2 = 0.0, disp2 = 0.0;
+      for (std::size_t i = i0; i < i1; ++i) {
+        double gx = 0.0, gy = 0.0;
+        for (std::int32_t q = rs[i]; q < rs[i + 1]; ++q) {
+          gx += pfx[rv[q]];
+          gy += pfy[rv[q]];
+        }
+        fx[i] -= gx;
+        fy[i] -= gy;
+        if (kick) {
+          vx[i] += half * fx[i];
+          vy[i] += half * fy[i];
+        }
+        const double cx = vx[i] - rate * (y[i] - hly), cy = vy[i];
+        kxx += cx * cx;
+        kxy += cx * cy;
+        kyy += cy * cy;
+        if constexpr (decltype(drift_ahead)::value) next(i, fx[i], fy[i], now, to, move2, disp2);
       }
+      BlockSums& s = f.sums[b];
+      s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
+      s.ahead_move2 = move2, s.ahead_disp2 = disp2;
+    }
   };
-  gather_blocks(false);
+  auto gather = [&](bool dependent) {
+    if (f.ahead) gather_blocks(dependent, std::true_type{});
+    else gather_blocks(dependent, std::false_type{});
+  };
+  gather(false);
   team.wait_done_below(t);
-  gather_blocks(true);
+  gather(true);
 }
 
 void Engine::end_forces(const ForcePass& f) {
@@ -914,11 +921,16 @@ void Engine::step(bool need_stress) {
     Team team(nt);
 #pragma omp parallel num_threads(nt)
     {
+      // thread-local copies: the shared originals are memory that the loop's stores of doubles
+      // might alias, so their fields would be reloaded for every particle
+      const Drift local = drift;
+      const Drift::Arrays now = f.now;
+      const double *fx = p_.fx.data(), *fy = p_.fy.data();
       const auto [b0, b1] = block_range(nb, thread_id(), team_size());
       for (std::size_t b = b0; b < b1; ++b) {
         double move2 = 0.0, disp2 = 0.0;
         for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
-          drift(i, p_.fx[i], p_.fy[i], f.now, f.now, move2, disp2);
+          local(i, fx[i], fy[i], now, now, move2, disp2);
         f.sums[b].move2 = move2, f.sums[b].disp2 = disp2;
       }
       team.wait(team_size());
