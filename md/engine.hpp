@@ -184,6 +184,7 @@ class Engine {
   ForcePass begin_forces(bool kick, bool stress);
   struct Team;  // engine.cpp
   void run_forces(ForcePass& f, Team& team);
+  void parallel_forces(ForcePass& f);  // run_forces in a region of nthreads_for(f.n) threads
   void end_forces(const ForcePass& f);
   void compute_forces_and_kick(bool kick, bool stress = true);
   bool needs_rebuild(double max_disp2) const;

@@ -849,12 +849,16 @@ void Engine::end_forces(const ForcePass& f) {
   obs_.min_distance_ratio = t.min_ratio2 < 1.0 ? smallest_distance_ratio() : 1.0;
 }
 
-void Engine::compute_forces_and_kick(bool kick, bool stress) {
-  ForcePass f = begin_forces(kick, stress);
+void Engine::parallel_forces(ForcePass& f) {
   const int nt = nthreads_for(f.n);
   Team team(nt);
 #pragma omp parallel num_threads(nt)
   run_forces(f, team);
+}
+
+void Engine::compute_forces_and_kick(bool kick, bool stress) {
+  ForcePass f = begin_forces(kick, stress);
+  parallel_forces(f);
   end_forces(f);
   if (stress) stress_step_ = step_;
 }
@@ -909,9 +913,7 @@ void Engine::step(bool need_stress) {
   }
   ForcePass f = begin_forces(true, stress);  // after the swap: it points into the arrays
   if (drifted && forces_now()) {
-    Team team(nt);
-#pragma omp parallel num_threads(nt)
-    run_forces(f, team);
+    parallel_forces(f);
   } else if (!drifted) {
     const Drift drift{dt, half, sx, sy, rdt, hly, box_};
     const std::size_t nb = f.nb;
@@ -953,9 +955,7 @@ void Engine::step(bool need_stress) {
   if (needs_rebuild(max_disp2)) {
     build_list(true);
     f = begin_forces(true, stress);  // the arrays were permuted and reallocated
-    Team team(nt);
-#pragma omp parallel num_threads(nt)
-    run_forces(f, team);
+    parallel_forces(f);
   }
   end_forces(f);
   time_ += dt;

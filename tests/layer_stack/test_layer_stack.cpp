@@ -284,12 +284,7 @@ TEST(FlowCurve, ContinuationOfOneRateEqualsAnIndependentRun) {
 
 TEST(StopProtocol, FrozenAgingGivesNoAftershocks) {
   auto sp = small_stack(16, 3.0);
-  ls::StopParams p;
-  p.rate = 0.3;
-  p.drive_strain = 15.0;
-  p.wait = 300.0;
-  p.samples = 300;
-  p.frames = 10;
+  const ls::StopParams p{.rate = 0.3, .drive_strain = 15.0, .wait = 300.0, .samples = 300, .frames = 10};
   const auto frozen = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, true, core::RandomStream(1));
   EXPECT_TRUE(frozen.events.empty());
   // once the relaxation has run out nothing moves: the stress is constant
@@ -568,13 +563,8 @@ TEST(StopProtocol, CreepRejuvenationGivesAftershocksAndFrozenNone) {
                         "aging.tau0=10"})
     cfg.set(s);
   const auto sp = ls::stack_from_config(cfg);
-  ls::StopParams p;
-  p.rate = 0.3;
-  p.drive_strain = 15.0;
-  p.wait = 200.0;
-  p.samples = 400;
-  p.frames = 10;
-  p.rest_rate = 0.01;
+  const ls::StopParams p{.rate = 0.3, .drive_strain = 15.0, .wait = 200.0, .rest_rate = 0.01, .samples = 400,
+                         .frames = 10};
   const core::RandomStream root(2);
   const auto aging = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, false, root);
   const auto frozen = ls::stop_protocol(sp, ls::SolverParams{}, p, 0.5, true, root);
