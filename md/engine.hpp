@@ -208,6 +208,8 @@ class Engine {
   // pair forces, for the deterministic Newton-third-law gather
   std::vector<std::int32_t> rev_start_, rev_;
   std::vector<double> pfx_, pfy_;
+  // on one thread the pair pass adds each pair force to its partner's sum here instead
+  std::vector<double> accx_, accy_;
   // per block of kBlock particles: the lowest particle owning an entry that names one of them
   // (which blocks a thread may gather before the threads below it finish their pair pass)
   std::vector<std::int32_t> block_min_owner_;

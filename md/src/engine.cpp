@@ -302,6 +302,8 @@ void Engine::build_reverse() {
     }
   pfx_.resize(nbr_.size());  // every entry is written by the force pass before it is read
   pfy_.resize(nbr_.size());
+  accx_.assign(n, 0.0);  // zero between force passes (each gather reads and clears it)
+  accy_.assign(n, 0.0);
 }
 
 bool Engine::needs_rebuild(double max_disp2) const {
@@ -365,6 +367,7 @@ struct ForceArgs {
   const std::int32_t *start, *nbr;
   double* formed;
   double *pfx, *pfy;  // per entry: the pair force on i from j (0 when not in contact)
+  double *accx, *accy;  // one thread: per particle, the sum of the pair forces naming it (scattered)
   LeesEdwardsBox box;
   double c, drag, v0, alpha, clock;
   const aging::Aging* aging;
@@ -395,6 +398,7 @@ struct EntryBuffer {
                                   // 0 for a contact below md.min_distance_ratio (1 otherwise),
                                   // for the overlap check; 1 for a contact (their count)
   alignas(64) std::int32_t own[kBuf];
+  alignas(64) double fx[kBuf], fy[kBuf];  // one thread: the batch's pair forces (not kept)
 };
 
 struct Geometry {
@@ -540,7 +544,10 @@ MD_CLONES int log_zone(int m, const Geometry& g, EntryBuffer& __restrict B) {
 // contact count and overlap flag are the same bits either way)
 // noinline: inlined into run_forces (all eight instantiations) it made the step 2 % slower on one
 // thread and 4 % on two (measured A/B pairs), presumably by register allocation and code layout.
-template <int kAging, bool kStress>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
+// kScatter (one thread): the batch's pair forces stay in B, and each is added to the partner's
+// accumulator in entry order (the gather's sum, in the same order: the same bits) while the
+// batch is in cache; else they are stored per entry for the gather of run_forces.
+template <int kAging, bool kStress, bool kScatter>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
 __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
   const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
                      a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2,
@@ -568,14 +575,15 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
                           : kAging == 1 ? (kStress ? entry_math_const : entry_math_const_nostress)
                           : kAging == 2 ? (kStress ? entry_math_law : entry_math_law_nostress)
                                         : (kStress ? entry_math_log : entry_math_log_nostress);
-    kernel(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, pfx + e0, pfy + e0, formed + e0,
-           clock, sums);
+    double* __restrict bx = kScatter ? B.fx : pfx + e0;  // the batch's pair forces, by q = e - e0
+    double* __restrict by = kScatter ? B.fy : pfy + e0;
+    kernel(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, bx, by, formed + e0, clock, sums);
     // the aging attraction G V_ag' of blend-zone entry q (the zone entries in order)
     auto attract = [&](int q, double g) {
       const double fr = g * B.pb[q], dx = B.dx[q], dy = B.dy[q];
       const double fx = fr * dx, fy = fr * dy;
-      pfx[e0 + q] += fx;
-      pfy[e0 + q] += fy;
+      bx[q] += fx;
+      by[q] += fy;
       if constexpr (kStress) ag[0] += fx * dx, ag[1] += fx * dy, ag[2] += fy * dy;
     };
     if constexpr (kAging == 3) {  // the logarithmic law, G vectorised by log_zone
@@ -589,8 +597,14 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
     for (std::size_t p = ib; p < iend; ++p) {
       double fxi = 0.0, fyi = 0.0;
       for (std::int32_t e = start[p]; e < start[p + 1]; ++e) {
-        fxi += pfx[e];
-        fyi += pfy[e];
+        const double px = bx[e - e0], py = by[e - e0];
+        fxi += px;
+        fyi += py;
+        if constexpr (kScatter) {
+          const std::int32_t j = a.nbr[e];
+          a.accx[j] += px;
+          a.accy[j] += py;
+        }
       }
       if (a.drag > 0.0) {
         fxi -= a.drag * (a.vx[p] - rate * (a.y[p] - hly));
@@ -706,7 +720,7 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
   f.sums.resize(f.nb);
   f.a = ForceArgs{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
               p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
-              pfx_.data(),  pfy_.data(),      box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
+              pfx_.data(),  pfy_.data(),      accx_.data(), accy_.data(), box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
               aging_clock_, &aging_,          0.0,          aging::Logarithmic{},         0.0,
               params_.min_distance_ratio * params_.min_distance_ratio};
   f.mode = 2;
@@ -754,21 +768,27 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   const auto [b0, b1] = block_range(f.nb, t, team_size());
   const ForceArgs& a = f.a;
   const int mode = f.mode + (f.stress ? 0 : 4);
-  for (std::size_t b = b0; b < b1; ++b) {
-    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
-    BlockSums& s = f.sums[b];
-    static thread_local EntryBuffer buf;
-    switch (mode) {
-      case 0: force_range<0, true>(a, i0, i1, s, buf); break;
-      case 1: force_range<1, true>(a, i0, i1, s, buf); break;
-      case 2: force_range<2, true>(a, i0, i1, s, buf); break;
-      case 3: force_range<3, true>(a, i0, i1, s, buf); break;
-      case 4: force_range<0, false>(a, i0, i1, s, buf); break;
-      case 5: force_range<1, false>(a, i0, i1, s, buf); break;
-      case 6: force_range<2, false>(a, i0, i1, s, buf); break;
-      default: force_range<3, false>(a, i0, i1, s, buf); break;
+  const bool scatter = team_size() == 1;
+  auto pair_pass = [&](auto scat) {  // std::bool_constant
+    constexpr bool kS = decltype(scat)::value;
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+      BlockSums& s = f.sums[b];
+      static thread_local EntryBuffer buf;
+      switch (mode) {
+        case 0: force_range<0, true, kS>(a, i0, i1, s, buf); break;
+        case 1: force_range<1, true, kS>(a, i0, i1, s, buf); break;
+        case 2: force_range<2, true, kS>(a, i0, i1, s, buf); break;
+        case 3: force_range<3, true, kS>(a, i0, i1, s, buf); break;
+        case 4: force_range<0, false, kS>(a, i0, i1, s, buf); break;
+        case 5: force_range<1, false, kS>(a, i0, i1, s, buf); break;
+        case 6: force_range<2, false, kS>(a, i0, i1, s, buf); break;
+        default: force_range<3, false, kS>(a, i0, i1, s, buf); break;
+      }
     }
-  }
+  };
+  if (scatter) pair_pass(std::true_type{});
+  else pair_pass(std::false_type{});
   team.mark_done(t);
   // Newton's third law: subtract the pair forces of the entries naming i as partner, in entry
   // order; then the second half kick (unit mass), the kinetic stress and, without a barostat,
@@ -776,7 +796,7 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   // through the shared ForcePass (or a closure's references) a store of a double might alias
   // them, and they would be reloaded for every particle.
   const auto first = static_cast<std::int32_t>(b0 * kBlock);
-  auto gather_blocks = [&](bool dependent, auto drift_ahead) {  // std::bool_constant: two loops
+  auto gather_blocks = [&](bool dependent, auto drift_ahead, auto scat) {  // std::bool_constant: four loops
     const double half = f.half, rate = f.rate, hly = f.hly;
     const bool kick = f.kick;
     const Drift next = f.next;
@@ -784,6 +804,8 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     const double* __restrict pfx = pfx_.data();
     const double* __restrict pfy = pfy_.data();
     const std::int32_t *rs = rev_start_.data(), *rv = rev_.data();
+    double* __restrict accx = accx_.data();
+    double* __restrict accy = accy_.data();
     double *fx = p_.fx.data(), *fy = p_.fy.data(), *vx = p_.vx.data(), *vy = p_.vy.data();
     const double* y = p_.y.data();
     for (std::size_t b = b0; b < b1; ++b) {
@@ -793,9 +815,14 @@ void Engine::run_forces(ForcePass& f, Team& team) {
       double move2 = 0.0, disp2 = 0.0;
       for (std::size_t i = i0; i < i1; ++i) {
         double gx = 0.0, gy = 0.0;
-        for (std::int32_t q = rs[i]; q < rs[i + 1]; ++q) {
-          gx += pfx[rv[q]];
-          gy += pfy[rv[q]];
+        if constexpr (decltype(scat)::value) {  // summed by the pair pass; left zero for the next
+          gx = accx[i], gy = accy[i];
+          accx[i] = 0.0, accy[i] = 0.0;
+        } else {
+          for (std::int32_t q = rs[i]; q < rs[i + 1]; ++q) {
+            gx += pfx[rv[q]];
+            gy += pfy[rv[q]];
+          }
         }
         fx[i] -= gx;
         fy[i] -= gy;
@@ -815,8 +842,13 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     }
   };
   auto gather = [&](bool dependent) {
-    if (f.ahead) gather_blocks(dependent, std::true_type{});
-    else gather_blocks(dependent, std::false_type{});
+    if (scatter) {
+      if (f.ahead) gather_blocks(dependent, std::true_type{}, std::true_type{});
+      else gather_blocks(dependent, std::false_type{}, std::true_type{});
+    } else {
+      if (f.ahead) gather_blocks(dependent, std::true_type{}, std::false_type{});
+      else gather_blocks(dependent, std::false_type{}, std::false_type{});
+    }
   };
   gather(false);
   team.wait_done_below(t);
