@@ -52,7 +52,10 @@ pin() {  # pin CORES -> taskset prefix for one-core runs
 }
 lammps() {  # lammps NP BINARY PAIR DATA -> atom-steps/s of the timed run
   local np=$1 bin=$2 pair=$3 data=$4 log=$work/lmp.log
-  $(pin "$np") "${mpirun[@]}" -np "$np" "$bin" -in "$peers/in.shear" -var data "$data" -var pair "$pair" \
+  # the rank is pinned, not mpirun: pinned mpirun still binds its rank to a core of its own choice
+  # (CPU 0 here), which halved LAMMPS when another job ran there
+  local bind=(); [[ -n $(pin "$np") ]] && bind=(--bind-to none)
+  "${mpirun[@]}" "${bind[@]}" -np "$np" $(pin "$np") "$bin" -in "$peers/in.shear" -var data "$data" -var pair "$pair" \
     -var skin 0.5 -var nwarm "$nwarm" -var nsteps "$nsteps" -log "$log" -screen none >/dev/null
   local t n
   t=$(grep "^Loop time" "$log" | tail -1 | awk '{print $4}')

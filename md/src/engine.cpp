@@ -367,7 +367,9 @@ struct ForceArgs {
   const std::int32_t *start, *nbr;
   double* formed;
   double *pfx, *pfy;  // per entry: the pair force on i from j (0 when not in contact)
-  double *accx, *accy;  // one thread: per particle, the sum of the pair forces naming it (scattered)
+  double *accx, *accy;  // per particle of a scatter block: the sum of the pair forces naming it
+  const std::uint8_t* scatter;  // per block: 1 if the pair forces naming its particles are summed
+                                // into accx/accy by the pair pass, 0 if stored per entry (pfx/pfy)
   LeesEdwardsBox box;
   double c, drag, v0, alpha, clock;
   const aging::Aging* aging;
@@ -398,7 +400,7 @@ struct EntryBuffer {
                                   // 0 for a contact below md.min_distance_ratio (1 otherwise),
                                   // for the overlap check; 1 for a contact (their count)
   alignas(64) std::int32_t own[kBuf];
-  alignas(64) double fx[kBuf], fy[kBuf];  // one thread: the batch's pair forces (not kept)
+  alignas(64) double fx[kBuf], fy[kBuf];  // the batch's pair forces
 };
 
 struct Geometry {
@@ -544,10 +546,12 @@ MD_CLONES int log_zone(int m, const Geometry& g, EntryBuffer& __restrict B) {
 // contact count and overlap flag are the same bits either way)
 // noinline: inlined into run_forces (all eight instantiations) it made the step 2 % slower on one
 // thread and 4 % on two (measured A/B pairs), presumably by register allocation and code layout.
-// kScatter (one thread): the batch's pair forces stay in B, and each is added to the partner's
-// accumulator in entry order (the gather's sum, in the same order: the same bits) while the
-// batch is in cache; else they are stored per entry for the gather of run_forces.
-template <int kAging, bool kStress, bool kScatter>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
+// The batch's pair forces stay in B. Each is added to its own particle's force and, for a
+// partner in a scatter block (a.scatter), to the partner's accumulator, while the batch is in
+// cache: in entry order, which is the order of the gather's sum over the reverse list, so the
+// bits are the same either way. A partner in another block's gather is left its pair force per
+// entry (pfx, pfy) for run_forces.
+template <int kAging, bool kStress>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
 __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
   const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
                      a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2,
@@ -575,8 +579,8 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
                           : kAging == 1 ? (kStress ? entry_math_const : entry_math_const_nostress)
                           : kAging == 2 ? (kStress ? entry_math_law : entry_math_law_nostress)
                                         : (kStress ? entry_math_log : entry_math_log_nostress);
-    double* __restrict bx = kScatter ? B.fx : pfx + e0;  // the batch's pair forces, by q = e - e0
-    double* __restrict by = kScatter ? B.fy : pfy + e0;
+    double* __restrict bx = B.fx;  // the batch's pair forces, by q = e - e0
+    double* __restrict by = B.fy;
     kernel(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, bx, by, formed + e0, clock, sums);
     // the aging attraction G V_ag' of blend-zone entry q (the zone entries in order)
     auto attract = [&](int q, double g) {
@@ -600,10 +604,13 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
         const double px = bx[e - e0], py = by[e - e0];
         fxi += px;
         fyi += py;
-        if constexpr (kScatter) {
-          const std::int32_t j = a.nbr[e];
+        const auto j = static_cast<std::uint32_t>(a.nbr[e]);
+        if (a.scatter[j / kBlock]) {
           a.accx[j] += px;
           a.accy[j] += py;
+        } else {
+          pfx[e] = px;
+          pfy[e] = py;
         }
       }
       if (a.drag > 0.0) {
@@ -709,6 +716,11 @@ struct Engine::ForcePass {
   double half = 0.0, rate = 0.0, hly = 0.0;
   bool kick = false, stress = true;
   bool ahead = false;  // the gather loop also drifts the next step (no barostat)
+  int nt = 1;          // the team the region is asked for
+  // per block, for a team of nt: 1 if every entry naming its particles is owned in the same
+  // thread's range (block_min_owner_ >= the range's first particle): its particles' sums of the
+  // pair forces naming them are scattered by the pair pass and gathered before the wait
+  std::vector<std::uint8_t> scatter, no_scatter;
   Drift next;          // that drift (the cell after the next step's offset advance)
   Drift::Arrays now, to;  // the particles' arrays, and where the drift ahead writes
 };
@@ -720,7 +732,7 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
   f.sums.resize(f.nb);
   f.a = ForceArgs{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
               p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
-              pfx_.data(),  pfy_.data(),      accx_.data(), accy_.data(), box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
+              pfx_.data(),  pfy_.data(),      accx_.data(), accy_.data(), nullptr, box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
               aging_clock_, &aging_,          0.0,          aging::Logarithmic{},         0.0,
               params_.min_distance_ratio * params_.min_distance_ratio};
   f.mode = 2;
@@ -740,7 +752,15 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
   // With a barostat the next step's scaling needs this step's full stress (the kinetic part
   // included), known only after the gather: that step drifts on its own. The drift ahead saves
   // a barrier but writes six more arrays: on one thread (no barrier to save) it lost 4 %.
-  f.ahead = kick && params_.barostat == Barostat::none && nthreads_for(f.n) > 1;
+  f.nt = nthreads_for(f.n);
+  f.scatter.resize(f.nb);
+  f.no_scatter.assign(f.nb, 0);
+  for (int t = 0; t < f.nt; ++t) {
+    const auto [b0, b1] = block_range(f.nb, t, f.nt);
+    for (std::size_t b = b0; b < b1; ++b)
+      f.scatter[b] = block_min_owner_[b] >= static_cast<std::int64_t>(b0 * kBlock) ? 1 : 0;
+  }
+  f.ahead = kick && params_.barostat == Barostat::none && f.nt > 1;
   if (f.ahead) {
     LeesEdwardsBox next = box_;
     next.advance_offset(params_.dt);  // the same operation as the next step's
@@ -766,37 +786,35 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   const std::size_t n = f.n;
   const int t = thread_id();
   const auto [b0, b1] = block_range(f.nb, t, team_size());
-  const ForceArgs& a = f.a;
   const int mode = f.mode + (f.stress ? 0 : 4);
-  const bool scatter = team_size() == 1;
-  auto pair_pass = [&](auto scat) {  // std::bool_constant
-    constexpr bool kS = decltype(scat)::value;
-    for (std::size_t b = b0; b < b1; ++b) {
-      const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
-      BlockSums& s = f.sums[b];
-      static thread_local EntryBuffer buf;
-      switch (mode) {
-        case 0: force_range<0, true, kS>(a, i0, i1, s, buf); break;
-        case 1: force_range<1, true, kS>(a, i0, i1, s, buf); break;
-        case 2: force_range<2, true, kS>(a, i0, i1, s, buf); break;
-        case 3: force_range<3, true, kS>(a, i0, i1, s, buf); break;
-        case 4: force_range<0, false, kS>(a, i0, i1, s, buf); break;
-        case 5: force_range<1, false, kS>(a, i0, i1, s, buf); break;
-        case 6: force_range<2, false, kS>(a, i0, i1, s, buf); break;
-        default: force_range<3, false, kS>(a, i0, i1, s, buf); break;
-      }
+  // the split the scatter flags were made for (all zero, every block gathered from its entries
+  // after the wait, if OpenMP gave the region another number of threads)
+  const std::uint8_t* scatter = team_size() == f.nt ? f.scatter.data() : f.no_scatter.data();
+  ForceArgs a = f.a;
+  a.scatter = scatter;
+  for (std::size_t b = b0; b < b1; ++b) {
+    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+    BlockSums& s = f.sums[b];
+    static thread_local EntryBuffer buf;
+    switch (mode) {
+      case 0: force_range<0, true>(a, i0, i1, s, buf); break;
+      case 1: force_range<1, true>(a, i0, i1, s, buf); break;
+      case 2: force_range<2, true>(a, i0, i1, s, buf); break;
+      case 3: force_range<3, true>(a, i0, i1, s, buf); break;
+      case 4: force_range<0, false>(a, i0, i1, s, buf); break;
+      case 5: force_range<1, false>(a, i0, i1, s, buf); break;
+      case 6: force_range<2, false>(a, i0, i1, s, buf); break;
+      default: force_range<3, false>(a, i0, i1, s, buf); break;
     }
-  };
-  if (scatter) pair_pass(std::true_type{});
-  else pair_pass(std::false_type{});
+  }
   team.mark_done(t);
   // Newton's third law: subtract the pair forces of the entries naming i as partner, in entry
-  // order; then the second half kick (unit mass), the kinetic stress and, without a barostat,
+  // order (summed by the pair pass for a scatter block, else here from the reverse list); then
+  // the second half kick (unit mass), the kinetic stress and, without a barostat,
   // the next step's half kick and drift. Everything the loop reads is copied into locals first:
   // through the shared ForcePass (or a closure's references) a store of a double might alias
   // them, and they would be reloaded for every particle.
-  const auto first = static_cast<std::int32_t>(b0 * kBlock);
-  auto gather_blocks = [&](bool dependent, auto drift_ahead, auto scat) {  // std::bool_constant: four loops
+  auto gather_blocks = [&](bool dependent, auto drift_ahead) {  // std::bool_constant: two loops
     const double half = f.half, rate = f.rate, hly = f.hly;
     const bool kick = f.kick;
     const Drift next = f.next;
@@ -809,13 +827,14 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     double *fx = p_.fx.data(), *fy = p_.fy.data(), *vx = p_.vx.data(), *vy = p_.vy.data();
     const double* y = p_.y.data();
     for (std::size_t b = b0; b < b1; ++b) {
-      if ((block_min_owner_[b] < first) != dependent) continue;
+      const bool summed = scatter[b] != 0;
+      if (summed == dependent) continue;
       const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
       double kxx = 0, kxy = 0, kyy = 0;
       double move2 = 0.0, disp2 = 0.0;
       for (std::size_t i = i0; i < i1; ++i) {
         double gx = 0.0, gy = 0.0;
-        if constexpr (decltype(scat)::value) {  // summed by the pair pass; left zero for the next
+        if (summed) {  // by the pair pass; left zero for the next
           gx = accx[i], gy = accy[i];
           accx[i] = 0.0, accy[i] = 0.0;
         } else {
@@ -842,13 +861,8 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     }
   };
   auto gather = [&](bool dependent) {
-    if (scatter) {
-      if (f.ahead) gather_blocks(dependent, std::true_type{}, std::true_type{});
-      else gather_blocks(dependent, std::false_type{}, std::true_type{});
-    } else {
-      if (f.ahead) gather_blocks(dependent, std::true_type{}, std::false_type{});
-      else gather_blocks(dependent, std::false_type{}, std::false_type{});
-    }
+    if (f.ahead) gather_blocks(dependent, std::true_type{});
+    else gather_blocks(dependent, std::false_type{});
   };
   gather(false);
   team.wait_done_below(t);
@@ -882,7 +896,7 @@ void Engine::end_forces(const ForcePass& f) {
 }
 
 void Engine::parallel_forces(ForcePass& f) {
-  const int nt = nthreads_for(f.n);
+  const int nt = f.nt;
   Team team(nt);
 #pragma omp parallel num_threads(nt)
   run_forces(f, team);
