@@ -204,11 +204,13 @@ class Engine {
   // which the contact formed (+inf: not in contact); its age is aging_clock_ - formed_[k]
   std::vector<std::int32_t> nbr_start_, nbr_;
   std::vector<double> formed_;
-  // the transpose of the half list (entries naming each particle as partner) and per-entry
-  // pair forces, for the deterministic Newton-third-law gather
+  // The deterministic Newton-third-law gather: the sum, in entry order, of the pair forces of the
+  // entries naming a particle as partner. For a block whose naming entries are all owned in the
+  // same thread's range (every block on one thread), the pair pass adds them up in accx_/accy_
+  // (zero between passes); for the other blocks it stores them per entry (pfx_/pfy_), gathered
+  // through the transpose of the half list (rev_start_/rev_) after the wait.
   std::vector<std::int32_t> rev_start_, rev_;
   std::vector<double> pfx_, pfy_;
-  // on one thread the pair pass adds each pair force to its partner's sum here instead
   std::vector<double> accx_, accy_;
   // per block of kBlock particles: the lowest particle owning an entry that names one of them
   // (which blocks a thread may gather before the threads below it finish their pair pass)

@@ -1122,7 +1122,7 @@ double Engine::bytes_per_particle() const {
     b += sizeof(double) * v->capacity();
   b += sizeof(std::int32_t) * p_.id.capacity() + p_.tracer.capacity();
   b += sizeof(std::int32_t) * (nbr_start_.capacity() + nbr_.capacity() + rev_start_.capacity() + rev_.capacity());
-  b += sizeof(double) * (formed_.capacity() + pfx_.capacity() + pfy_.capacity());
+  b += sizeof(double) * (formed_.capacity() + pfx_.capacity() + pfy_.capacity() + accx_.capacity() + accy_.capacity());
   const ListScratch& w = scratch_;  // the rebuild's buffers, kept between rebuilds
   for (const auto* v : {&w.cell, &w.cell_start, &w.order, &w.inv, &w.fill, &w.members, &w.count,
                         &w.rows, &w.i32, &w.old_start, &w.old_nbr})
