@@ -252,7 +252,7 @@ std::vector<SinglePoint> coupled_interface_curve(const StackParams& sp, const So
   StackParams h = sp;
   h.drive = DriveKind::parallel;
   h.layers = std::max(1, std::min(sp.layers, layers));
-  h.weak_layers = std::min(h.weak_layers, h.layers);
+  h.weak_layers = 0;  // the homogeneous state: every interface starts as the stack's aged layers
   std::vector<SinglePoint> out(rates.size());
   core::parallel_for(rates.size(), [&](std::size_t i) {
     RunParams p = run;
@@ -302,7 +302,7 @@ LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<R
   lr.sigma_min = min_rate > 0 ? min_sigma : single[imin].sigma_mean;
   double s0 = 0.0;
   for (const auto& r : stack)
-    if (r.window_sliding >= 1 && r.window_sliding < layers - 0.5 && r.drop_max < 0.1 * r.sigma_mean) {
+    if (r.window_sliding >= 1 && r.window_sliding <= kBandMaxShare * layers && r.drop_max < 0.1 * r.sigma_mean) {
       s0 += r.sigma_mean;
       ++lr.band_points;
     }

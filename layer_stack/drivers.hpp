@@ -131,15 +131,18 @@ std::vector<SinglePoint> single_interface_curve(const StackParams& stack, const 
                                                 double* min_rate = nullptr, double* min_sigma = nullptr,
                                                 int landscapes = 1);
 //! The coupled reference curve: run_stack of the stack with DriveKind::parallel and
-//! min(N, layers) interfaces at each rate (the run parameters of the sweep).
+//! min(N, layers) interfaces at each rate (the run parameters of the sweep), without the weak
+//! zone (the homogeneous state).
 std::vector<SinglePoint> coupled_interface_curve(const StackParams& stack, const SolverParams& solver,
                                                  const RunParams& run, const std::vector<double>& rates,
                                                  int layers, const core::RandomStream& root);
 //! gdot_0 from the single curve and the stack points (see the header); min_rate / min_sigma:
 //! the single curve's minimum if known (else the lowest point is used). A stack point counts as
-//! band regime when its sliding layers (window_sliding) are at least one and fewer than the
-//! stack, in one band or several, and its largest stress drop is below a tenth of its mean
-//! stress (no stick-slip).
+//! band regime when its sliding layers (window_sliding) are at least one and at most
+//! kBandMaxShare of the stack, in one band or several, and its largest stress drop is below a
+//! tenth of its mean stress (no stick-slip). Nearly uniform sliding (a few layers stuck) is left
+//! out: its sliding layers run faster than the band's, on the rising branch above the plateau.
+inline constexpr double kBandMaxShare = 0.9;
 LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers,
                      double min_rate = 0.0, double min_sigma = 0.0);
 

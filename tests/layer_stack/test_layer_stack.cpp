@@ -439,6 +439,32 @@ TEST(FlowCurve, ReferenceCurvesAreRefinedAndSorted) {
   EXPECT_GE(r.single.size(), 10u);  // the aging curve is reentrant over [0.13, 6]: its minimum got 4 more rates
 }
 
+// sigma_0 is the mean stress of the band-regime points only: not stick-slip, not nearly uniform
+TEST(LeverRule, PlateauFromBandPointsOnly) {
+  // a reference curve with its minimum 1.0 at rate 1, rising linearly in log rate to 2.0 at rate 4
+  std::vector<ls::SinglePoint> ref;
+  for (double r : {0.25, 0.5, 1.0, 2.0, 4.0})
+    ref.push_back({r, r <= 1.0 ? 1.0 + (1.0 - r) : 1.0 + std::log2(r) / 2.0, 0.0, 0.0});
+  auto pt = [](double sliding, double sigma, double drop) {
+    ls::RunResult r;
+    r.window_sliding = sliding, r.sigma_mean = sigma, r.drop_max = drop;
+    return r;
+  };
+  const int n = 64;
+  std::vector<ls::RunResult> pts = {pt(5, 1.6, 0.9),     // stick-slip: left out
+                                    pt(10, 1.49, 0.01), pt(30, 1.51, 0.01),  // the band plateau
+                                    pt(60, 1.9, 0.01),   // nearly uniform (60 of 64 sliding): left out
+                                    pt(64, 2.0, 0.0)};   // uniform: left out
+  const auto lr = ls::lever_rule(ref, pts, n);
+  ASSERT_TRUE(lr.ok);
+  EXPECT_EQ(lr.band_points, 2);
+  EXPECT_NEAR(lr.sigma_0, 1.5, 1e-12);
+  EXPECT_NEAR(lr.gdot_0, 2.0, 1e-12);  // sigma 1.5 is reached at rate 2 on the rising branch
+  EXPECT_NEAR(lr.gdot_min, 1.0, 1e-12);
+  pts[3].window_sliding = 0.9 * n;  // at the share limit: counted
+  EXPECT_EQ(ls::lever_rule(ref, pts, n).band_points, 3);
+}
+
 // ---- creep rejuvenation: the ages as ODE states ------------------------------------------------
 
 namespace {
