@@ -113,6 +113,14 @@ class InstabilityError : public core::Error {
 //! mass 1/2, omega^2 = 2 k_max); g_max is the largest G expected, s_min the smallest R_i + R_j.
 double stable_dt_estimate(const Params& p, double g_max, double s_min);
 
+//! Performance tuning, process-wide: from this many particles on, the force pass adds each pair
+//! force to its partner's sum while the pair's batch is in cache (a gain once the state outgrows
+//! the cache: 1.11-1.24 times on one core at N = 9000-30000 here), below it the partners'
+//! sums are gathered from per-entry forces afterwards (faster while everything is in cache).
+//! The results are the same bits either way. Default 8192; 0 always scatters.
+void set_scatter_threshold(std::size_t n);
+std::size_t scatter_threshold();
+
 class Engine {
  public:
   //! Takes the particles (positions inside the box) and computes the initial forces; contacts

@@ -35,6 +35,11 @@ constexpr double kOpen = std::numeric_limits<double>::infinity();
 // Threads for a loop over n particles: small systems run on one thread (a fork/join per loop
 // costs more than it saves, badly so when the cores are shared). Results do not depend on it.
 constexpr std::size_t kParallelMin = 2048;
+// The pair pass scatters the pair forces into their partners' sums from this size on (see
+// force_range and set_scatter_threshold). Measured on one core of the 2-vCPU EPYC VM, scatter against the gather from
+// per-entry forces: 0.945 at N = 3000, 0.95 at 6000 (where the whole state still sits in
+// cache), 1.12 at 9000, 1.24 at 12000, 1.13 at 27000-30000. The bits are the same either way.
+std::atomic<std::size_t> g_scatter_min{8192};
 int nthreads_for(std::size_t n) { return n < kParallelMin ? 1 : std::max(1, core::threads()); }
 
 std::string num(double v) {
@@ -67,6 +72,9 @@ void Particles::resize(std::size_t n) {
   std::iota(id.begin(), id.end(), 0);
   tracer.assign(n, 0);
 }
+
+void set_scatter_threshold(std::size_t n) { g_scatter_min.store(n); }
+std::size_t scatter_threshold() { return g_scatter_min.load(); }
 
 double stable_dt_estimate(const Params& p, double g_max, double s_min) {
   AgingWell w{p.v0, p.alpha};
@@ -551,7 +559,8 @@ MD_CLONES int log_zone(int m, const Geometry& g, EntryBuffer& __restrict B) {
 // cache: in entry order, which is the order of the gather's sum over the reverse list, so the
 // bits are the same either way. A partner in another block's gather is left its pair force per
 // entry (pfx, pfy) for run_forces.
-template <int kAging, bool kStress>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
+// kScatter false (a pass without scatter blocks): the kernel writes the pair forces per entry.
+template <int kAging, bool kStress, bool kScatter>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
 __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
   const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
                      a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2,
@@ -579,8 +588,8 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
                           : kAging == 1 ? (kStress ? entry_math_const : entry_math_const_nostress)
                           : kAging == 2 ? (kStress ? entry_math_law : entry_math_law_nostress)
                                         : (kStress ? entry_math_log : entry_math_log_nostress);
-    double* __restrict bx = B.fx;  // the batch's pair forces, by q = e - e0
-    double* __restrict by = B.fy;
+    double* __restrict bx = kScatter ? B.fx : pfx + e0;  // the batch's pair forces, by q = e - e0
+    double* __restrict by = kScatter ? B.fy : pfy + e0;
     kernel(m, geo, B.own, a.nbr + e0, a.x, a.y, a.vx, a.vy, a.r, B, bx, by, formed + e0, clock, sums);
     // the aging attraction G V_ag' of blend-zone entry q (the zone entries in order)
     auto attract = [&](int q, double g) {
@@ -604,13 +613,15 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
         const double px = bx[e - e0], py = by[e - e0];
         fxi += px;
         fyi += py;
-        const auto j = static_cast<std::uint32_t>(a.nbr[e]);
-        if (a.scatter[j / kBlock]) {
-          a.accx[j] += px;
-          a.accy[j] += py;
-        } else {
-          pfx[e] = px;
-          pfy[e] = py;
+        if constexpr (kScatter) {
+          const auto j = static_cast<std::uint32_t>(a.nbr[e]);
+          if (a.scatter[j / kBlock]) {
+            a.accx[j] += px;
+            a.accy[j] += py;
+          } else {
+            pfx[e] = px;
+            pfy[e] = py;
+          }
         }
       }
       if (a.drag > 0.0) {
@@ -721,6 +732,7 @@ struct Engine::ForcePass {
   // thread's range (block_min_owner_ >= the range's first particle): its particles' sums of the
   // pair forces naming them are scattered by the pair pass and gathered before the wait
   std::vector<std::uint8_t> scatter, no_scatter;
+  bool any_scatter = false;  // n >= scatter_threshold(): the pair pass may scatter
   Drift next;          // that drift (the cell after the next step's offset advance)
   Drift::Arrays now, to;  // the particles' arrays, and where the drift ahead writes
 };
@@ -753,12 +765,13 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
   // included), known only after the gather: that step drifts on its own. The drift ahead saves
   // a barrier but writes six more arrays: on one thread (no barrier to save) it lost 4 %.
   f.nt = nthreads_for(f.n);
+  f.any_scatter = f.n >= g_scatter_min.load(std::memory_order_relaxed);  // else every flag is 0
   f.scatter.resize(f.nb);
   f.no_scatter.assign(f.nb, 0);
   for (int t = 0; t < f.nt; ++t) {
     const auto [b0, b1] = block_range(f.nb, t, f.nt);
     for (std::size_t b = b0; b < b1; ++b)
-      f.scatter[b] = block_min_owner_[b] >= static_cast<std::int64_t>(b0 * kBlock) ? 1 : 0;
+      f.scatter[b] = f.any_scatter && block_min_owner_[b] >= static_cast<std::int64_t>(b0 * kBlock) ? 1 : 0;
   }
   f.ahead = kick && params_.barostat == Barostat::none && f.nt > 1;
   if (f.ahead) {
@@ -792,21 +805,26 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   const std::uint8_t* scatter = team_size() == f.nt ? f.scatter.data() : f.no_scatter.data();
   ForceArgs a = f.a;
   a.scatter = scatter;
-  for (std::size_t b = b0; b < b1; ++b) {
-    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
-    BlockSums& s = f.sums[b];
-    static thread_local EntryBuffer buf;
-    switch (mode) {
-      case 0: force_range<0, true>(a, i0, i1, s, buf); break;
-      case 1: force_range<1, true>(a, i0, i1, s, buf); break;
-      case 2: force_range<2, true>(a, i0, i1, s, buf); break;
-      case 3: force_range<3, true>(a, i0, i1, s, buf); break;
-      case 4: force_range<0, false>(a, i0, i1, s, buf); break;
-      case 5: force_range<1, false>(a, i0, i1, s, buf); break;
-      case 6: force_range<2, false>(a, i0, i1, s, buf); break;
-      default: force_range<3, false>(a, i0, i1, s, buf); break;
+  auto pair_pass = [&](auto scattering) {  // std::bool_constant
+    constexpr bool kS = decltype(scattering)::value;
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+      BlockSums& s = f.sums[b];
+      static thread_local EntryBuffer buf;
+      switch (mode) {
+        case 0: force_range<0, true, kS>(a, i0, i1, s, buf); break;
+        case 1: force_range<1, true, kS>(a, i0, i1, s, buf); break;
+        case 2: force_range<2, true, kS>(a, i0, i1, s, buf); break;
+        case 3: force_range<3, true, kS>(a, i0, i1, s, buf); break;
+        case 4: force_range<0, false, kS>(a, i0, i1, s, buf); break;
+        case 5: force_range<1, false, kS>(a, i0, i1, s, buf); break;
+        case 6: force_range<2, false, kS>(a, i0, i1, s, buf); break;
+        default: force_range<3, false, kS>(a, i0, i1, s, buf); break;
+      }
     }
-  }
+  };
+  if (f.any_scatter && scatter == f.scatter.data()) pair_pass(std::true_type{});
+  else pair_pass(std::false_type{});
   team.mark_done(t);
   // Newton's third law: subtract the pair forces of the entries naming i as partner, in entry
   // order (summed by the pair pass for a scatter block, else here from the reverse list); then
@@ -814,7 +832,7 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   // the next step's half kick and drift. Everything the loop reads is copied into locals first:
   // through the shared ForcePass (or a closure's references) a store of a double might alias
   // them, and they would be reloaded for every particle.
-  auto gather_blocks = [&](bool dependent, auto drift_ahead) {  // std::bool_constant: two loops
+  auto gather_block = [&](std::size_t b, auto summed, auto drift_ahead) {  // std::bool_constant each
     const double half = f.half, rate = f.rate, hly = f.hly;
     const bool kick = f.kick;
     const Drift next = f.next;
@@ -826,43 +844,48 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     double* __restrict accy = accy_.data();
     double *fx = p_.fx.data(), *fy = p_.fy.data(), *vx = p_.vx.data(), *vy = p_.vy.data();
     const double* y = p_.y.data();
+    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
+    double kxx = 0, kxy = 0, kyy = 0;
+    double move2 = 0.0, disp2 = 0.0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      double gx = 0.0, gy = 0.0;
+      if constexpr (decltype(summed)::value) {  // by the pair pass; left zero for the next
+        gx = accx[i], gy = accy[i];
+        accx[i] = 0.0, accy[i] = 0.0;
+      } else {
+        for (std::int32_t q = rs[i]; q < rs[i + 1]; ++q) {
+          gx += pfx[rv[q]];
+          gy += pfy[rv[q]];
+        }
+      }
+      fx[i] -= gx;
+      fy[i] -= gy;
+      if (kick) {
+        vx[i] += half * fx[i];
+        vy[i] += half * fy[i];
+      }
+      const double cx = vx[i] - rate * (y[i] - hly), cy = vy[i];
+      kxx += cx * cx;
+      kxy += cx * cy;
+      kyy += cy * cy;
+      if constexpr (decltype(drift_ahead)::value) next(i, fx[i], fy[i], now, to, move2, disp2);
+    }
+    BlockSums& s = f.sums[b];
+    s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
+    s.ahead_move2 = move2, s.ahead_disp2 = disp2;
+  };
+  auto gather = [&](bool dependent) {  // the blocks summed by the pair pass, or the others
     for (std::size_t b = b0; b < b1; ++b) {
       const bool summed = scatter[b] != 0;
       if (summed == dependent) continue;
-      const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
-      double kxx = 0, kxy = 0, kyy = 0;
-      double move2 = 0.0, disp2 = 0.0;
-      for (std::size_t i = i0; i < i1; ++i) {
-        double gx = 0.0, gy = 0.0;
-        if (summed) {  // by the pair pass; left zero for the next
-          gx = accx[i], gy = accy[i];
-          accx[i] = 0.0, accy[i] = 0.0;
-        } else {
-          for (std::int32_t q = rs[i]; q < rs[i + 1]; ++q) {
-            gx += pfx[rv[q]];
-            gy += pfy[rv[q]];
-          }
-        }
-        fx[i] -= gx;
-        fy[i] -= gy;
-        if (kick) {
-          vx[i] += half * fx[i];
-          vy[i] += half * fy[i];
-        }
-        const double cx = vx[i] - rate * (y[i] - hly), cy = vy[i];
-        kxx += cx * cx;
-        kxy += cx * cy;
-        kyy += cy * cy;
-        if constexpr (decltype(drift_ahead)::value) next(i, fx[i], fy[i], now, to, move2, disp2);
+      if (f.ahead) {
+        if (summed) gather_block(b, std::true_type{}, std::true_type{});
+        else gather_block(b, std::false_type{}, std::true_type{});
+      } else {
+        if (summed) gather_block(b, std::true_type{}, std::false_type{});
+        else gather_block(b, std::false_type{}, std::false_type{});
       }
-      BlockSums& s = f.sums[b];
-      s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
-      s.ahead_move2 = move2, s.ahead_disp2 = disp2;
     }
-  };
-  auto gather = [&](bool dependent) {
-    if (f.ahead) gather_blocks(dependent, std::true_type{});
-    else gather_blocks(dependent, std::false_type{});
   };
   gather(false);
   team.wait_done_below(t);

@@ -451,38 +451,77 @@ TEST(Integrator, TimeReversible) {
   EXPECT_LT(worst, 1e-8);
 }
 
-// Results do not depend on the thread count (bit for bit). The packing is tiled 4 x 4 (3200
-// disks) so that the engine really runs its loops on two threads.
-TEST(Integrator, IndependentOfThreadCount) {
+namespace {
+// The 200-disk packing tiled k x k.
+std::pair<Particles, LeesEdwardsBox> tiled_packing(int k) {
   const Packing& pk = packing200();
   Particles p;
   const std::size_t n0 = pk.p.size();
-  p.resize(16 * n0);
-  for (int t = 0; t < 16; ++t)
+  p.resize(static_cast<std::size_t>(k * k) * n0);
+  for (int t = 0; t < k * k; ++t)
     for (std::size_t i = 0; i < n0; ++i) {
-      const std::size_t k = t * n0 + i;
-      p.x[k] = pk.p.x[i] + (t % 4) * pk.box.lx;
-      p.y[k] = pk.p.y[i] + (t / 4) * pk.box.ly;
-      p.radius[k] = pk.p.radius[i];
+      const std::size_t m = t * n0 + i;
+      p.x[m] = pk.p.x[i] + (t % k) * pk.box.lx;
+      p.y[m] = pk.p.y[i] + (t / k) * pk.box.ly;
+      p.radius[m] = pk.p.radius[i];
     }
   LeesEdwardsBox box = pk.box;
-  box.lx *= 4;
-  box.ly *= 4;
-  std::vector<double> trace[2];
-  for (int t = 1; t <= 2; ++t) {
-    core::set_threads(t);
-    Params q;
-    q.barostat = Barostat::normal;
-    Engine e = start_shear(p, box, q, log_aging(), 0.01);
-    for (int s = 0; s < 300; ++s) {
-      e.step();
-      trace[t - 1].push_back(e.last().interaction.xy);
-      trace[t - 1].push_back(e.box().ly);
-      trace[t - 1].push_back(e.particles().fx[1234]);
+  box.lx *= k;
+  box.ly *= k;
+  return {p, box};
+}
+
+// 300 steps of shear: the stress, L_y and one force per step.
+std::vector<double> shear_trace(const Particles& p, const LeesEdwardsBox& box, Barostat baro, int threads) {
+  core::set_threads(threads);
+  Params q;
+  q.barostat = baro;
+  Engine e = start_shear(p, box, q, log_aging(), 0.01);
+  std::vector<double> trace;
+  for (int s = 0; s < 300; ++s) {
+    e.step();
+    trace.push_back(e.last().interaction.xy);
+    trace.push_back(e.box().ly);
+    trace.push_back(e.particles().fx[1234]);
+  }
+  core::set_threads(1);
+  return trace;
+}
+
+void expect_same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << k;
+}
+}  // namespace
+
+// Results do not depend on the thread count (bit for bit). The packing is tiled 4 x 4 (3200
+// disks) so that the engine really runs its loops on two threads, and 7 x 7 (9800 disks, above
+// the scatter threshold: one thread scatters every pair force, two store those that cross
+// between the threads' ranges), with the barostat and without it (two threads drift ahead).
+TEST(Integrator, IndependentOfThreadCount) {
+  ASSERT_LT(3200u, scatter_threshold());
+  ASSERT_GE(9800u, scatter_threshold());
+  for (int k : {4, 7}) {
+    const auto [p, box] = tiled_packing(k);
+    for (Barostat baro : {Barostat::normal, Barostat::none}) {
+      SCOPED_TRACE(std::to_string(p.size()) + " disks, barostat " + (baro == Barostat::none ? "none" : "normal"));
+      expect_same_bits(shear_trace(p, box, baro, 1), shear_trace(p, box, baro, 2));
     }
   }
-  ASSERT_EQ(trace[0].size(), trace[1].size());
-  for (std::size_t k = 0; k < trace[0].size(); ++k) ASSERT_EQ(trace[0][k], trace[1][k]) << k;
+}
+
+// The pair-force scatter (set_scatter_threshold) changes no bit: the same sums in the same order.
+TEST(Integrator, ScatterAndGatherGiveTheSameBits) {
+  const auto [p, box] = tiled_packing(4);
+  const std::size_t keep = scatter_threshold();
+  set_scatter_threshold(0);  // always scatter
+  const auto scattered = shear_trace(p, box, Barostat::none, 1);
+  const auto scattered2 = shear_trace(p, box, Barostat::none, 2);
+  set_scatter_threshold(std::size_t(1) << 40);  // never
+  const auto gathered = shear_trace(p, box, Barostat::none, 1);
+  set_scatter_threshold(keep);
+  expect_same_bits(scattered, gathered);
+  expect_same_bits(scattered2, gathered);
 }
 
 // ---- barostat -----------------------------------------------------------------------------------
