@@ -728,9 +728,9 @@ struct Engine::ForcePass {
   bool kick = false, stress = true;
   bool ahead = false;  // the gather loop also drifts the next step (no barostat)
   int nt = 1;          // the team the region is asked for
-  // per block, for a team of nt: 1 if every entry naming its particles is owned in the same
-  // thread's range (block_min_owner_ >= the range's first particle): its particles' sums of the
-  // pair forces naming them are scattered by the pair pass and gathered before the wait
+  // per block, for a team of nt and n >= scatter_threshold(): 1 if every entry naming its
+  // particles is owned in the same thread's range (block_min_owner_ >= the range's first
+  // particle, the blocks gathered before the wait): the pair pass sums their pair forces
   std::vector<std::uint8_t> scatter, no_scatter;
   bool any_scatter = false;  // n >= scatter_threshold(): the pair pass may scatter
   Drift next;          // that drift (the cell after the next step's offset advance)
@@ -874,10 +874,11 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
     s.ahead_move2 = move2, s.ahead_disp2 = disp2;
   };
-  auto gather = [&](bool dependent) {  // the blocks summed by the pair pass, or the others
+  const auto first = static_cast<std::int32_t>(b0 * kBlock);
+  auto gather = [&](bool dependent) {  // the blocks owned in the range, or (after the wait) the others
     for (std::size_t b = b0; b < b1; ++b) {
-      const bool summed = scatter[b] != 0;
-      if (summed == dependent) continue;
+      if ((block_min_owner_[b] < first) != dependent) continue;
+      const bool summed = scatter[b] != 0;  // implies independent (the same split)
       if (f.ahead) {
         if (summed) gather_block(b, std::true_type{}, std::true_type{});
         else gather_block(b, std::false_type{}, std::true_type{});
