@@ -731,8 +731,7 @@ struct Engine::ForcePass {
   // per block, for a team of nt and n >= scatter_threshold(): 1 if every entry naming its
   // particles is owned in the same thread's range (block_min_owner_ >= the range's first
   // particle, the blocks gathered before the wait): the pair pass sums their pair forces
-  std::vector<std::uint8_t> scatter, no_scatter;
-  bool any_scatter = false;  // n >= scatter_threshold(): the pair pass may scatter
+  std::vector<std::uint8_t> scatter;  // empty below the threshold
   Drift next;          // that drift (the cell after the next step's offset advance)
   Drift::Arrays now, to;  // the particles' arrays, and where the drift ahead writes
 };
@@ -765,13 +764,13 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
   // included), known only after the gather: that step drifts on its own. The drift ahead saves
   // a barrier but writes six more arrays: on one thread (no barrier to save) it lost 4 %.
   f.nt = nthreads_for(f.n);
-  f.any_scatter = f.n >= g_scatter_min.load(std::memory_order_relaxed);  // else every flag is 0
-  f.scatter.resize(f.nb);
-  f.no_scatter.assign(f.nb, 0);
-  for (int t = 0; t < f.nt; ++t) {
-    const auto [b0, b1] = block_range(f.nb, t, f.nt);
-    for (std::size_t b = b0; b < b1; ++b)
-      f.scatter[b] = f.any_scatter && block_min_owner_[b] >= static_cast<std::int64_t>(b0 * kBlock) ? 1 : 0;
+  if (f.n >= g_scatter_min.load(std::memory_order_relaxed)) {
+    f.scatter.resize(f.nb);
+    for (int t = 0; t < f.nt; ++t) {
+      const auto [b0, b1] = block_range(f.nb, t, f.nt);
+      for (std::size_t b = b0; b < b1; ++b)
+        f.scatter[b] = block_min_owner_[b] >= static_cast<std::int64_t>(b0 * kBlock) ? 1 : 0;
+    }
   }
   f.ahead = kick && params_.barostat == Barostat::none && f.nt > 1;
   if (f.ahead) {
@@ -800,11 +799,11 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   const int t = thread_id();
   const auto [b0, b1] = block_range(f.nb, t, team_size());
   const int mode = f.mode + (f.stress ? 0 : 4);
-  // the split the scatter flags were made for (all zero, every block gathered from its entries
-  // after the wait, if OpenMP gave the region another number of threads)
-  const std::uint8_t* scatter = team_size() == f.nt ? f.scatter.data() : f.no_scatter.data();
+  // scatter only in the split the flags were made for (not if OpenMP gave the region another
+  // number of threads: then every block is gathered from its entries)
+  const bool scattering = !f.scatter.empty() && team_size() == f.nt;
   ForceArgs a = f.a;
-  a.scatter = scatter;
+  a.scatter = f.scatter.data();
   auto pair_pass = [&](auto scattering) {  // std::bool_constant
     constexpr bool kS = decltype(scattering)::value;
     for (std::size_t b = b0; b < b1; ++b) {
@@ -823,7 +822,7 @@ void Engine::run_forces(ForcePass& f, Team& team) {
       }
     }
   };
-  if (f.any_scatter && scatter == f.scatter.data()) pair_pass(std::true_type{});
+  if (scattering) pair_pass(std::true_type{});
   else pair_pass(std::false_type{});
   team.mark_done(t);
   // Newton's third law: subtract the pair forces of the entries naming i as partner, in entry
@@ -878,7 +877,7 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   auto gather = [&](bool dependent) {  // the blocks owned in the range, or (after the wait) the others
     for (std::size_t b = b0; b < b1; ++b) {
       if ((block_min_owner_[b] < first) != dependent) continue;
-      const bool summed = scatter[b] != 0;  // implies independent (the same split)
+      const bool summed = scattering && f.scatter[b] != 0;  // implies independent (the same split)
       if (f.ahead) {
         if (summed) gather_block(b, std::true_type{}, std::true_type{});
         else gather_block(b, std::false_type{}, std::true_type{});
