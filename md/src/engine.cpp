@@ -548,6 +548,78 @@ MD_CLONES int log_zone(int m, const Geometry& g, EntryBuffer& __restrict B) {
   return k;
 }
 #undef MD_ENTRY_MATH
+
+// Drift::operator() for the particles [i0, i1), the same operations in a loop without branches
+// (the wraps as selects), so that it vectorises. The two maxima are reduced as the bits of
+// non-negative doubles, which order like int64 (a vectorisable reduction; max is exact, so the
+// order changes nothing): move2 is the largest |v dt|^2 (+inf for a NaN), disp2 the largest
+// non-affine displacement^2 (a NaN ignored, as by std::max). kInPlace: reads and writes the
+// arrays `to` (x0.. unused), else reads x0.. and writes `to`.
+template <bool kInPlace>
+inline __attribute__((always_inline)) void drift_body(
+    std::size_t i0, std::size_t i1, const Drift& d, const double* __restrict fx,
+    const double* __restrict fy, double* __restrict x, double* __restrict y,
+    double* __restrict vx, double* __restrict vy, double* __restrict refx,
+    double* __restrict refy, const double* __restrict x0, const double* __restrict y0,
+    const double* __restrict vx0, const double* __restrict vy0, const double* __restrict refx0,
+    const double* __restrict refy0, double& move2, double& disp2) {
+  const double dt = d.dt, half = d.half, sx = d.sx, sy = d.sy, rdt = d.rdt, hly = d.hly;
+  const double lx = d.box.lx, ly = d.box.ly, off = d.box.offset, jump = d.box.velocity_jump();
+  const double lx_below = std::nextafter(lx, 0.0), ly_below = std::nextafter(ly, 0.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::int64_t bm = std::bit_cast<std::int64_t>(move2), bd = std::bit_cast<std::int64_t>(disp2);
+  for (std::size_t i = i0; i < i1; ++i) {
+    double pvx = (kInPlace ? vx[i] : vx0[i]) + half * fx[i];
+    const double pvy = (kInPlace ? vy[i] : vy0[i]) + half * fy[i];
+    const double mx = pvx * dt, my = pvy * dt;
+    double m2 = mx * mx + my * my;
+    m2 = m2 != m2 ? inf : m2;
+    const std::int64_t b2 = std::bit_cast<std::int64_t>(m2);
+    bm = bm < b2 ? b2 : bm;
+    double px = ((kInPlace ? x[i] : x0[i]) + mx) * sx;
+    double py = ((kInPlace ? y[i] : y0[i]) + my) * sy;
+    double ry = (kInPlace ? refy[i] : refy0[i]) * sy;
+    double rx = (kInPlace ? refx[i] : refx0[i]) * sx + rdt * (ry - hly);
+    // LeesEdwardsBox::wrap
+    const bool up = py >= ly, dn = py < 0.0;
+    double shx = up ? 0.0 - off : (dn ? 0.0 + off : 0.0);
+    const double shy = up ? 0.0 - ly : (dn ? 0.0 + ly : 0.0);
+    px = up ? px - off : (dn ? px + off : px);
+    pvx = up ? pvx - jump : (dn ? pvx + jump : pvx);
+    py = up ? py - ly : (dn ? py + ly : py);
+    for (int k = 0; k < 2; ++k) {
+      const bool r = px >= lx, l = px < 0.0;
+      shx = r ? shx - lx : (l ? shx + lx : shx);
+      px = r ? px - lx : (l ? px + lx : px);
+    }
+    py = py >= ly ? ly_below : py;
+    px = px >= lx ? lx_below : px;
+    rx += shx;
+    ry += shy;
+    x[i] = px, y[i] = py, vx[i] = pvx, vy[i] = pvy, refx[i] = rx, refy[i] = ry;
+    const double ex = px - rx, ey = py - ry;
+    double e2 = ex * ex + ey * ey;
+    e2 = e2 != e2 ? 0.0 : e2;
+    const std::int64_t be = std::bit_cast<std::int64_t>(e2);
+    bd = bd < be ? be : bd;
+  }
+  move2 = std::bit_cast<double>(bm), disp2 = std::bit_cast<double>(bd);
+}
+
+// move2, disp2: in and out, >= 0 (the running maxima)
+MD_CLONES void drift_in_place(std::size_t i0, std::size_t i1, const Drift& d,
+                              const double* __restrict fx, const double* __restrict fy,
+                              const Drift::Arrays& a, double& move2, double& disp2) {
+  drift_body<true>(i0, i1, d, fx, fy, a.x, a.y, a.vx, a.vy, a.refx, a.refy, nullptr, nullptr,
+                   nullptr, nullptr, nullptr, nullptr, move2, disp2);
+}
+MD_CLONES void drift_into(std::size_t i0, std::size_t i1, const Drift& d,
+                          const double* __restrict fx, const double* __restrict fy,
+                          const Drift::Arrays& from, const Drift::Arrays& to, double& move2,
+                          double& disp2) {
+  drift_body<false>(i0, i1, d, fx, fy, to.x, to.y, to.vx, to.vy, to.refx, to.refy, from.x,
+                    from.y, from.vx, from.vy, from.refx, from.refy, move2, disp2);
+}
 #undef MD_CLONES
 
 // kStress: accumulate the pair stress (off on steps that need no stress; the forces, clocks,
@@ -867,8 +939,8 @@ void Engine::run_forces(ForcePass& f, Team& team) {
       kxx += cx * cx;
       kxy += cx * cy;
       kyy += cy * cy;
-      if constexpr (decltype(drift_ahead)::value) next(i, fx[i], fy[i], now, to, move2, disp2);
     }
+    if constexpr (decltype(drift_ahead)::value) drift_into(i0, i1, next, fx, fy, now, to, move2, disp2);
     BlockSums& s = f.sums[b];
     s.kxx = kxx, s.kxy = kxy, s.kyy = kyy, s.ke = 0.5 * (kxx + kyy);
     s.ahead_move2 = move2, s.ahead_disp2 = disp2;
@@ -1000,8 +1072,7 @@ void Engine::step(bool need_stress) {
       const auto [b0, b1] = block_range(nb, thread_id(), team_size());
       for (std::size_t b = b0; b < b1; ++b) {
         double move2 = 0.0, disp2 = 0.0;
-        for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
-          local(i, fx[i], fy[i], now, now, move2, disp2);
+        drift_in_place(b * kBlock, std::min(n, (b + 1) * kBlock), local, fx, fy, now, move2, disp2);
         f.sums[b].move2 = move2, f.sums[b].disp2 = disp2;
       }
       team.wait(team_size());
