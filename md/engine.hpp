@@ -37,6 +37,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -134,6 +135,11 @@ class Engine {
   //! With a barostat on the stress is always computed; turning a barostat on right after a step
   //! without stress throws core::Error.
   void step(bool need_stress = true);
+  //! k steps, the same as k calls of step(), the stress computed on the last one if
+  //! need_stress_last (and on every one with a barostat). On more than one thread it keeps one
+  //! parallel region over the steps (left only for list rebuilds), which saves the fork and
+  //! join of a region per step. Throws as step() does, the state as after the failing step.
+  void run(std::int64_t k, bool need_stress_last = true);
   //! The step whose stress last() holds.
   std::int64_t stress_step() const { return stress_step_; }
 
@@ -190,8 +196,15 @@ class Engine {
   void build_list(bool sort);
   struct ForcePass;  // engine.cpp
   ForcePass begin_forces(bool kick, bool stress);
+  void begin_forces(ForcePass& f, bool kick, bool stress);
+  struct StepWork;  // engine.cpp: one step's arguments and results, between its parts
+  void step_begin(StepWork& w, bool need_stress);
   struct Team;  // engine.cpp
   void run_forces(ForcePass& f, Team& team);
+  void step_parallel(StepWork& w, Team& team);
+  bool step_check(StepWork& w);
+  void step_rebuild(StepWork& w);
+  void step_end(StepWork& w);
   void parallel_forces(ForcePass& f);  // run_forces in a region of nthreads_for(f.n) threads
   void end_forces(const ForcePass& f);
   void compute_forces_and_kick(bool kick, bool stress = true);
@@ -251,6 +264,12 @@ class Engine {
     std::size_t row_cap = 32;  // row width of `rows` (doubled on overflow, then kept)
   };
   ListScratch scratch_;
+
+  // the buffers of the steps' force passes, kept between steps (not state)
+  struct StepWorkDeleter {
+    void operator()(StepWork* w) const;
+  };
+  std::unique_ptr<StepWork, StepWorkDeleter> work_;
 
   StepObservables obs_;
   std::int64_t stress_step_ = 0;  //!< the step whose stress obs_ holds (not serialised)

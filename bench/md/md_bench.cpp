@@ -63,7 +63,10 @@ int main(int argc, char** argv) {
   };
   const double c0 = cpu();
   const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < steps; ++k) e.step(stress);
+  if (stress)
+    for (long k = 0; k < steps; ++k) e.step(true);
+  else
+    e.run(steps, false);  // one parallel region (left for list rebuilds)
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double csec = cpu() - c0;
   const double n = double(e.particles().size());

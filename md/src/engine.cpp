@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -760,15 +761,17 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
 // thread waiting for a descheduled partner frees its core. The atomics order the memory: what
 // a thread wrote before wait() or mark_done() is visible to the threads it releases.
 //   wait(nt): a barrier of the whole team of nt threads.
-//   mark_done(t) / wait_done_below(t): thread t has finished its pair pass / wait until every
-//   thread below t has (the gather's dependence, see run_forces).
+//   mark_done(t, p) / wait_done_below(t, p): thread t has finished its pair pass of pass p / wait
+//   until every thread below t has (the gather's dependence, see run_forces).
 struct Engine::Team {
   struct alignas(64) Word {
     std::atomic<unsigned> v{0};
   };
-  Word arrived, generation, sleepers;
-  std::vector<Word> done;
-  explicit Team(int nthreads) : done(static_cast<std::size_t>(nthreads)) {}
+  Word arrived, generation, sleepers, go;
+  std::vector<Word> done, passes, fin;  // per thread: the last pass it finished / began; step
+  explicit Team(int nthreads)
+      : done(static_cast<std::size_t>(nthreads)), passes(static_cast<std::size_t>(nthreads)),
+        fin(static_cast<std::size_t>(nthreads)) {}
 
   // Returns once w != old.
   void await(std::atomic<unsigned>& w, unsigned old) {
@@ -797,9 +800,20 @@ struct Engine::Team {
       await(generation.v, gen);
     }
   }
-  void mark_done(int t) { release(done[t].v, 1); }
-  void wait_done_below(int t) {
-    for (int u = 0; u < t; ++u) await(done[u].v, 0);
+  // The steps of run(): thread 0 starts step `it` for the team (start), every other thread
+  // reports it done (finish). One signal each way, not a barrier: thread 0 is the only one
+  // that waits for the others to finish, and they wait for it to start the next step.
+  void start(unsigned it) { release(go.v, it); }
+  void await_start(unsigned it) { await(go.v, it - 1); }
+  void finish(int t, unsigned it) { release(fin[t].v, it); }
+  void await_finish(int nt, unsigned it) {
+    for (int u = 1; u < nt; ++u) await(fin[u].v, it - 1);
+  }
+  // A team may run several force passes (run()): pass p of thread t is its p-th begin_pass.
+  unsigned begin_pass(int t) { return passes[t].v.fetch_add(1, std::memory_order_relaxed) + 1; }
+  void mark_done(int t, unsigned pass) { release(done[t].v, pass); }
+  void wait_done_below(int t, unsigned pass) {
+    for (int u = 0; u < t; ++u) await(done[u].v, pass - 1);
   }
 };
 
@@ -848,9 +862,15 @@ struct Engine::ForcePass {
 
 Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
   ForcePass f;
+  begin_forces(f, kick, stress);
+  return f;
+}
+
+// Fills f, reusing its buffers (no allocation on a step once they have grown).
+void Engine::begin_forces(ForcePass& f, bool kick, bool stress) {
   f.n = p_.size();
   f.nb = (f.n + kBlock - 1) / kBlock;
-  f.sums.resize(f.nb);
+  f.sums.assign(f.nb, BlockSums{});
   f.a = ForceArgs{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
               p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
               pfx_.data(),  pfy_.data(),      accx_.data(), accy_.data(), nullptr, box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
@@ -881,6 +901,8 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
       for (std::size_t b = b0; b < b1; ++b)
         f.scatter[b] = block_min_owner_[b] >= static_cast<std::int64_t>(b0 * kBlock) ? 1 : 0;
     }
+  } else {
+    f.scatter.clear();
   }
   f.ahead = kick && params_.barostat == Barostat::none && f.nt > 1;
   if (f.ahead) {
@@ -892,7 +914,6 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
     f.to = {ahead_.x.data(), ahead_.y.data(), ahead_.vx.data(), ahead_.vy.data(),
             ahead_.refx.data(), ahead_.refy.data()};
   }
-  return f;
 }
 
 // Called by every thread of the region. The pair pass of a thread's blocks, then its gather. The
@@ -907,6 +928,7 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
 void Engine::run_forces(ForcePass& f, Team& team) {
   const std::size_t n = f.n;
   const int t = thread_id();
+  const unsigned pass = team.begin_pass(t);
   const auto [b0, b1] = block_range(f.nb, t, team_size());
   const int mode = f.mode + (f.stress ? 0 : 4);
   // scatter only in the split the flags were made for (not if OpenMP gave the region another
@@ -934,7 +956,7 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   };
   if (scattering) pair_pass(std::true_type{});
   else pair_pass(std::false_type{});
-  team.mark_done(t);
+  team.mark_done(t, pass);
   // Newton's third law: subtract the pair forces of the entries naming i as partner, in entry
   // order (summed by the pair pass for a scatter block, else here from the reverse list); then
   // the second half kick (unit mass), the kinetic stress and, without a barostat,
@@ -998,7 +1020,7 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     }
   };
   gather(false);
-  team.wait_done_below(t);
+  team.wait_done_below(t, pass);
   gather(true);
 }
 
@@ -1043,12 +1065,28 @@ void Engine::compute_forces_and_kick(bool kick, bool stress) {
 }
 
 // ---------------------------------------------------------------------------------------------
-void Engine::step(bool need_stress) {
-  const std::size_t n = p_.size();
-  const double dt = params_.dt, half = 0.5 * dt;
-  const bool stress = need_stress || params_.barostat != Barostat::none;
+// One step in three parts, so that run() can keep one parallel region over many steps:
+// step_begin (serial): the cell update (barostat scaling from the stress at t, offset advance),
+// the aging clock, the drift done ahead swapped in, the force pass's arguments; step_parallel
+// (every thread of the team): the drift unless done ahead, then the force pass unless the move
+// check fails or the list must be rebuilt; step_end (serial): the move check, the rebuild (only
+// outside a region: step_end returns true and run() leaves the region for it), the reduction
+// and the checks. The operations, and so the bits, are those of one step() call each.
+struct Engine::StepWork {
+  ForcePass f;
+  Drift drift;       // the drift in place (when not done ahead)
+  bool drifted = false, stress = true;
+  double clock_before = 0.0;
+  double max_move2 = 0.0, max_disp2 = 0.0;
+  bool forces_done = false;  // the force pass ran in step_parallel
+};
 
-  // Cell update for this step: barostat scaling from the stress at t, offset advance.
+void Engine::StepWorkDeleter::operator()(StepWork* w) const { delete w; }
+
+void Engine::step_begin(StepWork& w, bool need_stress) {
+  const double dt = params_.dt, half = 0.5 * dt;
+  w.stress = need_stress || params_.barostat != Barostat::none;
+
   double sx = 1.0, sy = 1.0;
   if (params_.barostat != Barostat::none) {
     if (stress_step_ != step_)
@@ -1071,76 +1109,89 @@ void Engine::step(bool need_stress) {
   const double hly = 0.5 * box_.ly;
 
   // The force pass of this step reads the aging clock at t + dt (restored if the step fails).
-  const double clock_before = aging_clock_;
+  w.clock_before = aging_clock_;
   if (!aging_.frozen) aging_clock_ += dt;
 
   // Half kick, drift, affine scaling, wrap; advect the reference points with the affine flow:
-  // done by the last step's gather loop when drifted_ahead_ (no barostat, nothing changed since),
-  // else here. Then, in the same parallel region (one fork/join per step), the force pass,
-  // unless the move check fails or the list must be rebuilt (every thread reads the same
-  // maxima, so all take the same branch).
-  double max_move2 = 0.0, max_disp2 = 0.0;
-  const double lim = params_.max_step_move;
-  const auto forces_now = [&] { return max_move2 <= lim * lim && !needs_rebuild(max_disp2); };
-  const int nt = nthreads_for(n);
-  const bool drifted = drifted_ahead_;
-  if (drifted) {
+  // done by the last step's gather loop when drifted_ahead_ (no barostat, nothing changed
+  // since), else by step_parallel.
+  w.max_move2 = 0.0, w.max_disp2 = 0.0;
+  w.drifted = drifted_ahead_;
+  w.forces_done = false;
+  if (w.drifted) {
     p_.x.swap(ahead_.x), p_.y.swap(ahead_.y), p_.vx.swap(ahead_.vx), p_.vy.swap(ahead_.vy);
     refx_.swap(ahead_.refx), refy_.swap(ahead_.refy);
-    max_move2 = ahead_.max_move2, max_disp2 = ahead_.max_disp2;
+    w.max_move2 = ahead_.max_move2, w.max_disp2 = ahead_.max_disp2;
     drifted_ahead_ = false;  // consumed (end_forces sets it again)
   }
-  ForcePass f = begin_forces(true, stress);  // after the swap: it points into the arrays
-  if (drifted && forces_now()) {
-    parallel_forces(f);
-  } else if (!drifted) {
-    const Drift drift{dt, half, sx, sy, rdt, hly, box_};
-    const std::size_t nb = f.nb;
-    // Every per-particle loop runs over the same blocks with the same static schedule, so each
-    // thread keeps working on the same particles (their data stay in its core's cache).
-    // The maxima are kept per block and reduced by every thread after the barrier.
-    Team team(nt);
-#pragma omp parallel num_threads(nt)
-    {
-      // thread-local copies: the shared originals are memory that the loop's stores of doubles
-      // might alias, so their fields would be reloaded for every particle
-      const Drift local = drift;
-      const Drift::Arrays now = f.now;
-      const double *fx = p_.fx.data(), *fy = p_.fy.data();
-      const auto [b0, b1] = block_range(nb, thread_id(), team_size());
-      for (std::size_t b = b0; b < b1; ++b) {
-        double move2 = 0.0, disp2 = 0.0;
-        drift_in_place(b * kBlock, std::min(n, (b + 1) * kBlock), local, fx, fy, now, move2, disp2);
-        f.sums[b].move2 = move2, f.sums[b].disp2 = disp2;
-      }
-      team.wait(team_size());
-      double m = 0.0, d = 0.0;
-      for (std::size_t b = 0; b < nb; ++b) m = std::max(m, f.sums[b].move2), d = std::max(d, f.sums[b].disp2);
-#pragma omp single nowait
-      max_move2 = m, max_disp2 = d;
-      if (m <= lim * lim && !needs_rebuild(d)) run_forces(f, team);
+  begin_forces(w.f, true, w.stress);  // after the swap: it points into the arrays
+  w.drift = Drift{dt, half, sx, sy, rdt, hly, box_};
+}
+
+// Every thread of the team (or the caller alone, outside a region). All threads read the same
+// maxima, so all take the same branch.
+void Engine::step_parallel(StepWork& w, Team& team) {
+  const double lim = params_.max_step_move;
+  ForcePass& f = w.f;
+  if (w.drifted) {
+    if (w.max_move2 <= lim * lim && !needs_rebuild(w.max_disp2)) {
+      run_forces(f, team);
+      if (thread_id() == 0) w.forces_done = true;
+    }
+    return;
+  }
+  // Every per-particle loop runs over the same blocks with the same static schedule, so each
+  // thread keeps working on the same particles (their data stay in its core's cache). The
+  // maxima are kept per block and reduced by every thread after the barrier.
+  const std::size_t n = f.n, nb = f.nb;
+  {
+    // thread-local copies: the shared originals are memory that the loop's stores of doubles
+    // might alias, so their fields would be reloaded for every particle
+    const Drift local = w.drift;
+    const Drift::Arrays now = f.now;
+    const double *fx = p_.fx.data(), *fy = p_.fy.data();
+    const auto [b0, b1] = block_range(nb, thread_id(), team_size());
+    for (std::size_t b = b0; b < b1; ++b) {
+      double move2 = 0.0, disp2 = 0.0;
+      drift_in_place(b * kBlock, std::min(n, (b + 1) * kBlock), local, fx, fy, now, move2, disp2);
+      f.sums[b].move2 = move2, f.sums[b].disp2 = disp2;
     }
   }
-  if (!(max_move2 <= lim * lim)) {
-    aging_clock_ = clock_before;
+  team.wait(team_size());
+  double m = 0.0, d = 0.0;
+  for (std::size_t b = 0; b < nb; ++b) m = std::max(m, f.sums[b].move2), d = std::max(d, f.sums[b].disp2);
+  const bool go = m <= lim * lim && !needs_rebuild(d);
+  if (go) run_forces(f, team);
+  if (thread_id() == 0) w.max_move2 = m, w.max_disp2 = d, w.forces_done = go;
+}
+
+bool Engine::step_check(StepWork& w) {
+  const double dt = params_.dt, lim = params_.max_step_move;
+  if (!(w.max_move2 <= lim * lim)) {
+    aging_clock_ = w.clock_before;
     throw InstabilityError(
         "md: unstable at step " + std::to_string(step_ + 1) + " (t = " + num(time_ + dt) + "): " +
-        (std::isfinite(max_move2) ? "a particle moved " + num(std::sqrt(max_move2)) +
-                                        " in one step (limit md.max_step_move = " + num(lim) + ")"
-                                  : std::string("non-finite positions or velocities")) +
+        (std::isfinite(w.max_move2) ? "a particle moved " + num(std::sqrt(w.max_move2)) +
+                                          " in one step (limit md.max_step_move = " + num(lim) + ")"
+                                    : std::string("non-finite positions or velocities")) +
         ". " + advice());
   }
-  if (needs_rebuild(max_disp2)) {
-    build_list(true);
-    f = begin_forces(true, stress);  // the arrays were permuted and reallocated
-    parallel_forces(f);
-  }
-  end_forces(f);
-  time_ += dt;
+  return !w.forces_done;  // the list must be rebuilt before the force pass
+}
+
+void Engine::step_rebuild(StepWork& w) {
+  build_list(true);
+  begin_forces(w.f, true, w.stress);  // the arrays were permuted and reallocated
+  parallel_forces(w.f);
+}
+
+void Engine::step_end(StepWork& w) {
+  end_forces(w.f);
+  time_ += params_.dt;
   ++step_;
-  if (stress) stress_step_ = step_;
+  if (w.stress) stress_step_ = step_;
   if (!std::isfinite(obs_.kinetic_energy) ||
-      (stress && (!std::isfinite(obs_.interaction.xy) || !std::isfinite(obs_.interaction.yy))))
+      (w.stress && (!std::isfinite(obs_.interaction.xy) || !std::isfinite(obs_.interaction.yy))))
     throw InstabilityError("md: unstable at step " + std::to_string(step_) + " (t = " + num(time_) +
                            "): non-finite forces or velocities. " + advice());
   if (params_.min_distance_ratio > 0.0 && obs_.min_distance_ratio < params_.min_distance_ratio)
@@ -1148,6 +1199,81 @@ void Engine::step(bool need_stress) {
                            "): two disks overlap to d/(R_i+R_j) = " + num(obs_.min_distance_ratio) +
                            " (limit md.min_distance_ratio = " + num(params_.min_distance_ratio) +
                            "). " + advice());
+}
+
+void Engine::step(bool need_stress) { run(1, need_stress); }
+
+// k steps. On one thread each step's parts run in turn, with no parallel region at all. On a
+// team, one parallel region holds the steps: thread 0 runs the serial parts, then starts the
+// step's parallel part for the team; it waits for the others to finish it, and they wait for
+// the next start (one spinning signal each way: Team::start, Team::finish). The region is left
+// for a list rebuild (its loops are parallel regions of their own) or an error (rethrown here,
+// the state as after the failing step).
+void Engine::run(std::int64_t k, bool need_stress_last) {
+  if (!work_) work_.reset(new StepWork);
+  StepWork& w = *work_;
+  std::int64_t done = 0;
+  const auto need = [&](std::int64_t s) { return s == k - 1 && need_stress_last; };
+  while (done < k) {
+    const int nt = nthreads_for(p_.size());
+    if (nt == 1) {
+      Team solo(1);
+      step_begin(w, need(done));
+      step_parallel(w, solo);
+      if (step_check(w)) step_rebuild(w);
+      step_end(w);
+      ++done;
+      continue;
+    }
+    Team team(nt);
+    std::exception_ptr error;
+    bool stop = false, rebuild = false;
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = thread_id();
+      const bool lead = t == 0;
+      for (unsigned it = 1;; ++it) {
+        if (lead) {
+          if (!stop) {  // stop: set by the last step's end (a rebuild, an error)
+            try {
+              if (done == k) stop = true;
+              else step_begin(w, need(done));
+            } catch (...) {
+              error = std::current_exception();
+              stop = true;
+            }
+          }
+          team.start(it);  // the step's arguments (or the stop) are visible to the team
+        } else {
+          team.await_start(it);
+        }
+        if (stop) break;
+        step_parallel(w, team);
+        if (!lead) {
+          team.finish(t, it);
+          continue;
+        }
+        team.await_finish(nt, it);  // the step's parallel work is done
+        try {
+          if (step_check(w)) {
+            rebuild = stop = true;  // finished outside the region
+          } else {
+            step_end(w);
+            ++done;
+          }
+        } catch (...) {
+          error = std::current_exception();
+          stop = true;
+        }
+      }
+    }
+    if (error) std::rethrow_exception(error);
+    if (rebuild) {
+      step_rebuild(w);
+      step_end(w);
+      ++done;
+    }
+  }
 }
 
 std::string Engine::advice() const {

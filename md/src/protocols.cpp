@@ -1,4 +1,5 @@
 // md/src/protocols.cpp -- preparation and shear drivers.
+#include <algorithm>
 #include "md/protocols.hpp"
 
 #include <cmath>
@@ -47,7 +48,7 @@ PrepareResult prepare_packing(std::size_t n, const Params& params, const Prepare
   PrepareResult r;
   double e_prev = -1.0;
   while (e.step_count() < spec.max_steps) {
-    for (std::int64_t k = 0; k < spec.check_every; ++k) e.step();
+    e.run(spec.check_every);
     const Analysis a = e.analyze(false);
     if (progress) progress(e, a);
     const double pr = 0.5 * (e.last().p_xx() + e.last().p_yy());
@@ -94,14 +95,23 @@ ShearEnd run_shear(Engine& e, const ShearSpec& spec, ShearObserver& obs) {
       obs.checkpoint(e, scratch);
       return ShearEnd::stopped;
     }
-    // the stress only where it is read (samples) or stored (states, the last step); the
-    // barostat computes it on every step anyway, and the trajectory does not depend on it
-    const std::int64_t next = e.step_count() + 1;
+    // The steps up to the next one where something is read or written (a sample, a snapshot, a
+    // state, a checkpoint, the end) run as one Engine::run, at most about 4e6 particle-steps
+    // (a tenth of a second or so), so that a stop request is still answered at once. The stress
+    // only where it is read (samples) or stored (states, the last step); the barostat computes
+    // it on every step anyway, and the trajectory does not depend on it.
+    const std::int64_t now = e.step_count();
+    auto until = [&](std::int64_t every) { return every > 0 ? every - now % every : last - now; };
+    const std::int64_t cap = std::max<std::int64_t>(1, 4'000'000 / std::max<std::int64_t>(1, static_cast<std::int64_t>(e.particles().size())));
+    const std::int64_t chunk =
+        std::min({last - now, until(spec.sample_every), until(spec.snapshot_every),
+                  until(spec.good_state_every), until(spec.checkpoint_every), cap});
+    const std::int64_t next = now + chunk;
     auto at_next = [&](std::int64_t every) { return every > 0 && next % every == 0; };
     const bool need_stress = next == last || at_next(spec.sample_every) ||
                              at_next(spec.good_state_every) || at_next(spec.checkpoint_every);
     try {
-      e.step(need_stress);
+      e.run(chunk, need_stress);
     } catch (const InstabilityError&) {
       obs.unstable(good);
       throw;

@@ -510,6 +510,72 @@ TEST(Integrator, IndependentOfThreadCount) {
   }
 }
 
+// Engine::run(k) keeps one parallel region over k steps, leaving it for each list rebuild: the
+// same bits as k calls of step() on one thread, across several rebuilds (a fast shear), with and
+// without the barostat, in chunks of several lengths (1, a few, longer than a rebuild interval).
+TEST(Integrator, RunEqualsStepsAcrossRebuilds) {
+  const auto [p, box] = tiled_packing(4);  // 3200 disks: two threads really run
+  for (Barostat baro : {Barostat::none, Barostat::normal}) {
+    SCOPED_TRACE(baro == Barostat::none ? "barostat none" : "barostat normal");
+    Params q;
+    q.barostat = baro;
+    core::set_threads(1);
+    Engine a = start_shear(p, box, q, log_aging(), 0.2);
+    core::set_threads(2);
+    Engine b = start_shear(p, box, q, log_aging(), 0.2);
+    const std::int64_t r0 = b.rebuilds();
+    std::vector<double> ta, tb;
+    for (int chunk : {1, 7, 150, 2, 240, 1, 100}) {
+      core::set_threads(1);
+      for (int s = 0; s < chunk; ++s) a.step(s == chunk - 1);
+      core::set_threads(2);
+      b.run(chunk, true);
+      ASSERT_EQ(a.step_count(), b.step_count());
+      ASSERT_EQ(b.stress_step(), b.step_count());
+      for (Engine* e : {&a, &b}) {
+        auto& t = e == &a ? ta : tb;
+        t.push_back(e->last().interaction.xy), t.push_back(e->box().ly);
+        t.push_back(e->last().kinetic_energy), t.push_back(e->particles().x[777]);
+      }
+    }
+    core::set_threads(1);
+    EXPECT_GE(b.rebuilds() - r0, 3) << "the run should cross several list rebuilds";
+    EXPECT_EQ(a.rebuilds(), b.rebuilds());
+    expect_same_bits(ta, tb);
+    EXPECT_EQ(a.particles().x, b.particles().x);
+    EXPECT_EQ(a.particles().vy, b.particles().vy);
+  }
+}
+
+// An instability inside run() is reported as by step(): the same step, the same state after it.
+TEST(Integrator, RunReportsAnInstabilityAsStepDoes) {
+  const auto [p, box] = tiled_packing(4);
+  Params q;
+  q.dt = 0.14;  // unstable for G = 5 (estimate ~0.05): fails at step 40 here
+  q.alpha = 0.99;
+  q.barostat = Barostat::none;
+  auto fail_at = [&](int threads, bool chunked) {
+    core::set_threads(threads);
+    Engine e = start_shear(p, box, q, const_aging(5.0), 0.01);
+    std::string what;
+    try {
+      if (chunked) e.run(2000);
+      else
+        for (int s = 0; s < 2000; ++s) e.step();
+    } catch (const InstabilityError& err) {
+      what = err.what();
+    }
+    core::set_threads(1);
+    return std::make_pair(what, e.particles().x);
+  };
+  const auto stepped = fail_at(1, false);
+  ASSERT_FALSE(stepped.first.empty()) << "no instability detected";
+  EXPECT_EQ(stepped.first.find("unstable at step 1 "), std::string::npos) << "should fail inside the run";
+  const auto ran = fail_at(2, true);
+  EXPECT_EQ(ran.first, stepped.first);
+  EXPECT_EQ(ran.second, stepped.second);
+}
+
 // The pair-force scatter (set_scatter_threshold) changes no bit: the same sums in the same order.
 TEST(Integrator, ScatterAndGatherGiveTheSameBits) {
   const auto [p, box] = tiled_packing(4);
