@@ -67,33 +67,24 @@ struct LeesEdwardsBox {
 
   //! Maps a point back into [0, lx) x [0, ly) and applies the velocity jump when it crosses the
   //! y boundary. Returns the lattice shift applied, (sx, sy) to add to any companion point.
+  //! Written with selects, not branches, so that a loop over particles that inlines it
+  //! vectorises (the engine's drift); each select does what the branch it stands for did.
   void wrap(double& x, double& y, double& vx, double& shift_x, double& shift_y) const {
-    shift_x = 0.0;
-    shift_y = 0.0;
-    if (y >= ly) {
-      y -= ly;
-      x -= offset;
-      vx -= velocity_jump();
-      shift_x -= offset;
-      shift_y -= ly;
-    } else if (y < 0.0) {
-      y += ly;
-      x += offset;
-      vx += velocity_jump();
-      shift_x += offset;
-      shift_y += ly;
-    }
+    const double lx_below = std::nextafter(lx, 0.0), ly_below = std::nextafter(ly, 0.0);
+    const double jump = velocity_jump();
+    const bool up = y >= ly, down = y < 0.0;  // down: only when not up
+    shift_x = up ? 0.0 - offset : (down ? 0.0 + offset : 0.0);
+    shift_y = up ? 0.0 - ly : (down ? 0.0 + ly : 0.0);
+    y = up ? y - ly : (down ? y + ly : y);
+    x = up ? x - offset : (down ? x + offset : x);
+    vx = up ? vx - jump : (down ? vx + jump : vx);
     for (int k = 0; k < 2; ++k) {
-      if (x >= lx) {
-        x -= lx;
-        shift_x -= lx;
-      } else if (x < 0.0) {
-        x += lx;
-        shift_x += lx;
-      }
+      const bool right = x >= lx, left = x < 0.0;
+      shift_x = right ? shift_x - lx : (left ? shift_x + lx : shift_x);
+      x = right ? x - lx : (left ? x + lx : x);
     }
-    if (y >= ly) y = std::nextafter(ly, 0.0);  // y + ly rounded up onto ly
-    if (x >= lx) x = std::nextafter(lx, 0.0);
+    y = y >= ly ? ly_below : y;  // y + ly rounded up onto ly
+    x = x >= lx ? lx_below : x;
   }
 };
 

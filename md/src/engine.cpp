@@ -340,37 +340,19 @@ struct BlockSums {
   char pad[64];
 };
 
-// The first half of velocity Verlet for one particle: half kick, drift, affine scaling (sx, sy:
-// the barostat's), wrap into the cell after this step's offset advance; the reference point is
-// advected with the affine flow and shifted with the particle. Reads `from`, writes `to` (the same
-// arrays for the drift in place, the DriftAhead arrays for the drift done ahead). move2 and disp2
-// keep the largest |v dt|^2 (+inf for a NaN) and the largest non-affine displacement^2 since the
-// list build, for the move check and the rebuild test.
+// The first half of velocity Verlet (drift_in_place, drift_into below), per particle: half kick,
+// drift, affine scaling (sx, sy: the barostat's), wrap into the cell after this step's offset
+// advance; the reference point is advected with the affine flow and shifted with the particle.
+// Reads `from`, writes `to` (the same arrays for the drift in place, the DriftAhead arrays for
+// the drift done ahead). move2 and disp2 keep the largest |v dt|^2 (+inf for a NaN) and the
+// largest non-affine displacement^2 since the list build, for the move check and the rebuild
+// test.
 struct Drift {
   struct Arrays {
     double *x, *y, *vx, *vy, *refx, *refy;
   };
   double dt, half, sx, sy, rdt, hly;
   LeesEdwardsBox box;
-  void operator()(std::size_t i, double fx, double fy, const Arrays& from, const Arrays& to,
-                  double& move2, double& disp2) const {
-    double vx = from.vx[i] + half * fx;
-    double vy = from.vy[i] + half * fy;
-    const double mx = vx * dt, my = vy * dt;
-    const double m2 = mx * mx + my * my;
-    if (!(m2 <= move2)) move2 = std::isnan(m2) ? std::numeric_limits<double>::infinity() : m2;
-    double x = (from.x[i] + mx) * sx, y = (from.y[i] + my) * sy;
-    double ry = from.refy[i] * sy;
-    double rx = from.refx[i] * sx + rdt * (ry - hly);
-    double shx, shy;
-    box.wrap(x, y, vx, shx, shy);
-    rx += shx;
-    ry += shy;
-    to.x[i] = x, to.y[i] = y, to.vx[i] = vx, to.vy[i] = vy;
-    to.refx[i] = rx, to.refy[i] = ry;
-    const double ex = x - rx, ey = y - ry;
-    disp2 = std::max(disp2, ex * ex + ey * ey);
-  }
 };
 
 struct ForceArgs {
@@ -584,8 +566,8 @@ __attribute__((target("arch=x86-64-v4"))) int log_zone_v4(int m, const Geometry&
 const bool g_log_zone_v4 = __builtin_cpu_supports("x86-64-v4");
 #endif
 
-// Drift::operator() for the particles [i0, i1), the same operations in a loop without branches
-// (the wraps as selects), so that it vectorises. The two maxima are reduced as the bits of
+// The drift (see Drift) of the particles [i0, i1), in a loop without branches
+// (LeesEdwardsBox::wrap is written with selects), so that it vectorises. The two maxima are reduced as the bits of
 // non-negative doubles, which order like int64 (a vectorisable reduction; max is exact, so the
 // order changes nothing): move2 is the largest |v dt|^2 (+inf for a NaN), disp2 the largest
 // non-affine displacement^2 (a NaN ignored, as by std::max). kInPlace: reads and writes the
@@ -599,8 +581,7 @@ inline __attribute__((always_inline)) void drift_body(
     const double* __restrict vx0, const double* __restrict vy0, const double* __restrict refx0,
     const double* __restrict refy0, double& move2, double& disp2) {
   const double dt = d.dt, half = d.half, sx = d.sx, sy = d.sy, rdt = d.rdt, hly = d.hly;
-  const double lx = d.box.lx, ly = d.box.ly, off = d.box.offset, jump = d.box.velocity_jump();
-  const double lx_below = std::nextafter(lx, 0.0), ly_below = std::nextafter(ly, 0.0);
+  const LeesEdwardsBox box = d.box;
   const double inf = std::numeric_limits<double>::infinity();
   std::int64_t bm = std::bit_cast<std::int64_t>(move2), bd = std::bit_cast<std::int64_t>(disp2);
   for (std::size_t i = i0; i < i1; ++i) {
@@ -615,20 +596,8 @@ inline __attribute__((always_inline)) void drift_body(
     double py = ((kInPlace ? y[i] : y0[i]) + my) * sy;
     double ry = (kInPlace ? refy[i] : refy0[i]) * sy;
     double rx = (kInPlace ? refx[i] : refx0[i]) * sx + rdt * (ry - hly);
-    // LeesEdwardsBox::wrap
-    const bool up = py >= ly, dn = py < 0.0;
-    double shx = up ? 0.0 - off : (dn ? 0.0 + off : 0.0);
-    const double shy = up ? 0.0 - ly : (dn ? 0.0 + ly : 0.0);
-    px = up ? px - off : (dn ? px + off : px);
-    pvx = up ? pvx - jump : (dn ? pvx + jump : pvx);
-    py = up ? py - ly : (dn ? py + ly : py);
-    for (int k = 0; k < 2; ++k) {
-      const bool r = px >= lx, l = px < 0.0;
-      shx = r ? shx - lx : (l ? shx + lx : shx);
-      px = r ? px - lx : (l ? px + lx : px);
-    }
-    py = py >= ly ? ly_below : py;
-    px = px >= lx ? lx_below : px;
+    double shx, shy;
+    box.wrap(px, py, pvx, shx, shy);
     rx += shx;
     ry += shy;
     x[i] = px, y[i] = py, vx[i] = pvx, vy[i] = pvy, refx[i] = rx, refy[i] = ry;
