@@ -35,6 +35,7 @@
 // looking each old contact up in its (sorted, short) new row, no hash lookups, no sort.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -121,6 +122,10 @@ double stable_dt_estimate(const Params& p, double g_max, double s_min);
 //! The results are the same bits either way. Default 8192; 0 always scatters.
 void set_scatter_threshold(std::size_t n);
 std::size_t scatter_threshold();
+//! For tests: on two threads, thread 1 starts at block first_of_thread1 (of 256 particles,
+//! clamped to leave each thread one) in every pass; negative (the default): Engine::run balances
+//! the split from the threads' measured work. The results are the same bits for any split.
+void set_thread_split(std::ptrdiff_t first_of_thread1);
 
 class Engine {
  public:
@@ -196,7 +201,8 @@ class Engine {
   void build_list(bool sort);
   struct ForcePass;  // engine.cpp
   ForcePass begin_forces(bool kick, bool stress);
-  void begin_forces(ForcePass& f, bool kick, bool stress);
+  struct Balance;  // engine.cpp: run()'s split of the blocks between the threads
+  void begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance = nullptr);
   struct StepWork;  // engine.cpp: one step's arguments and results, between its parts
   void step_begin(StepWork& w, bool need_stress);
   struct Team;  // engine.cpp

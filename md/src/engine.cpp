@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -44,6 +45,7 @@ constexpr std::size_t kParallelMin = 2048;
 // per-entry forces: 0.945 at N = 3000, 0.95 at 6000 (where the whole state still sits in
 // cache), 1.12 at 9000, 1.24 at 12000, 1.13 at 27000-30000. The bits are the same either way.
 std::atomic<std::size_t> g_scatter_min{8192};
+std::atomic<std::ptrdiff_t> g_split{-1};  // set_thread_split: < 0 adaptive
 int nthreads_for(std::size_t n) { return n < kParallelMin ? 1 : std::max(1, core::threads()); }
 
 std::string num(double v) {
@@ -78,6 +80,7 @@ void Particles::resize(std::size_t n) {
 }
 
 void set_scatter_threshold(std::size_t n) { g_scatter_min.store(n); }
+void set_thread_split(std::ptrdiff_t first_of_thread1) { g_split.store(first_of_thread1); }
 std::size_t scatter_threshold() { return g_scatter_min.load(); }
 
 double stable_dt_estimate(const Params& p, double g_max, double s_min) {
@@ -787,8 +790,9 @@ struct Engine::Team {
 };
 
 namespace {
-// The contiguous blocks [b0, b1) of thread t of nt: every per-particle loop of a step uses this
-// split, so each thread keeps its particles (and their list entries) in its own cache.
+// The even split: the contiguous blocks [b0, b1) of thread t of nt. Every per-particle loop of a
+// pass uses one split (ForcePass::bounds), so each thread keeps its particles (and their list
+// entries) in its own cache.
 std::pair<std::size_t, std::size_t> block_range(std::size_t nb, int t, int nt) {
   return {nb * t / nt, nb * (t + 1) / nt};
 }
@@ -812,6 +816,50 @@ int team_size() {
 // begin_forces (serial: arguments and the per-block sums), run_forces (called by every thread of
 // an enclosing parallel region: orphaned worksharing loops), end_forces (serial: the
 // block-ordered reduction into obs_).
+// The split of the blocks between the threads of run(), balanced from each thread's measured
+// work: on this VM the two vCPUs often run this code at different speeds for minutes (one up to
+// 1.4-1.5 times slower), and an even split then runs at the slower one's pace. Every kPasses
+// passes each boundary between neighbouring threads moves by one block towards the busier
+// thread's side if that lowers the larger of the two predicted times by more than 3 %. The
+// split changes which thread computes a block, never what is computed or in which order.
+struct Engine::Balance {
+  static constexpr int kPasses = 16;
+  struct alignas(64) Slot {
+    double busy = 0.0;  // seconds of work (waits excluded) since the last rebalance
+  };
+  std::vector<std::size_t> bounds;
+  std::vector<Slot> busy;
+  int passes = 0;
+  // the split for nb blocks and nt threads (a new even one if those changed)
+  void fit(std::size_t nb, int nt) {
+    if (bounds.size() == static_cast<std::size_t>(nt) + 1 && bounds.back() == nb) return;
+    bounds.resize(static_cast<std::size_t>(nt) + 1);
+    for (int t = 0; t <= nt; ++t) bounds[t] = block_range(nb, t, nt).first;
+    busy.assign(static_cast<std::size_t>(nt), Slot{});
+    passes = 0;
+  }
+  void rebalance() {
+    if (++passes < kPasses) return;
+    for (std::size_t t = 0; t + 2 < bounds.size(); ++t) {
+      const double n0 = static_cast<double>(bounds[t + 1] - bounds[t]);
+      const double n1 = static_cast<double>(bounds[t + 2] - bounds[t + 1]);
+      const double b0 = busy[t].busy, b1 = busy[t + 1].busy;
+      if (n0 < 1 || n1 < 1 || b0 <= 0.0 || b1 <= 0.0) continue;
+      const double now = std::max(b0, b1), c0 = b0 / n0, c1 = b1 / n1;
+      if (b0 > b1 && n0 > 1 && std::max(c0 * (n0 - 1), c1 * (n1 + 1)) < 0.97 * now)
+        --bounds[t + 1];
+      else if (b1 > b0 && n1 > 1 && std::max(c0 * (n0 + 1), c1 * (n1 - 1)) < 0.97 * now)
+        ++bounds[t + 1];
+    }
+    for (auto& b : busy) b.busy = 0.0;
+    passes = 0;
+  }
+};
+
+double seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 struct Engine::ForcePass {
   ForceArgs a;
   int mode = 2;
@@ -821,6 +869,15 @@ struct Engine::ForcePass {
   bool kick = false, stress = true;
   bool ahead = false;  // the gather loop also drifts the next step (no barostat)
   int nt = 1;          // the team the region is asked for
+  // thread t of a team of nt owns the blocks [bounds[t], bounds[t + 1]) in every per-particle
+  // loop of the pass (the even split, or the balanced one of run(): any split, the same bits)
+  std::vector<std::size_t> bounds;
+  Balance* balance = nullptr;  // run()'s: each thread adds its busy time to it
+  // thread t's blocks (the even split if OpenMP gave the region another number of threads)
+  std::pair<std::size_t, std::size_t> range(int t, int team) const {
+    if (team == nt) return {bounds[t], bounds[t + 1]};
+    return block_range(nb, t, team);
+  }
   // per block, for a team of nt and n >= scatter_threshold(): 1 if every entry naming its
   // particles is owned in the same thread's range (block_min_owner_ >= the range's first
   // particle, the blocks gathered before the wait): the pair pass sums their pair forces
@@ -836,7 +893,7 @@ Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
 }
 
 // Fills f, reusing its buffers (no allocation on a step once they have grown).
-void Engine::begin_forces(ForcePass& f, bool kick, bool stress) {
+void Engine::begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance) {
   f.n = p_.size();
   f.nb = (f.n + kBlock - 1) / kBlock;
   f.sums.assign(f.nb, BlockSums{});
@@ -863,10 +920,21 @@ void Engine::begin_forces(ForcePass& f, bool kick, bool stress) {
   // included), known only after the gather: that step drifts on its own. The drift ahead saves
   // a barrier but writes six more arrays: on one thread (no barrier to save) it lost 4 %.
   f.nt = nthreads_for(f.n);
+  f.bounds.resize(static_cast<std::size_t>(f.nt) + 1);
+  const std::ptrdiff_t fixed = g_split.load(std::memory_order_relaxed);
+  if (balance && fixed < 0 && f.nt > 1) {
+    balance->fit(f.nb, f.nt);
+    f.bounds = balance->bounds;
+  } else {
+    for (int t = 0; t <= f.nt; ++t) f.bounds[t] = block_range(f.nb, t, f.nt).first;
+    if (fixed >= 0 && f.nt == 2 && f.nb > 1)
+      f.bounds[1] = std::clamp<std::size_t>(static_cast<std::size_t>(fixed), 1, f.nb - 1);
+  }
+  f.balance = fixed < 0 && f.nt > 1 ? balance : nullptr;
   if (f.n >= g_scatter_min.load(std::memory_order_relaxed)) {
     f.scatter.resize(f.nb);
     for (int t = 0; t < f.nt; ++t) {
-      const auto [b0, b1] = block_range(f.nb, t, f.nt);
+      const std::size_t b0 = f.bounds[t], b1 = f.bounds[t + 1];
       for (std::size_t b = b0; b < b1; ++b)
         f.scatter[b] = block_min_owner_[b] >= static_cast<std::int64_t>(b0 * kBlock) ? 1 : 0;
     }
@@ -898,7 +966,8 @@ void Engine::run_forces(ForcePass& f, Team& team) {
   const std::size_t n = f.n;
   const int t = thread_id();
   const unsigned pass = team.begin_pass(t);
-  const auto [b0, b1] = block_range(f.nb, t, team_size());
+  const double t_start = f.balance ? seconds_now() : 0.0;
+  const auto [b0, b1] = f.range(t, team_size());
   const int mode = f.mode + (f.stress ? 0 : 4);
   // scatter only in the split the flags were made for (not if OpenMP gave the region another
   // number of threads: then every block is gathered from its entries)
@@ -989,8 +1058,16 @@ void Engine::run_forces(ForcePass& f, Team& team) {
     }
   };
   gather(false);
-  team.wait_done_below(t, pass);
-  gather(true);
+  if (f.balance) {
+    const double t_wait = seconds_now();
+    team.wait_done_below(t, pass);
+    const double t_back = seconds_now();
+    gather(true);
+    f.balance->busy[t].busy += (seconds_now() - t_back) + (t_wait - t_start);
+  } else {
+    team.wait_done_below(t, pass);
+    gather(true);
+  }
 }
 
 void Engine::end_forces(const ForcePass& f) {
@@ -1048,6 +1125,7 @@ struct Engine::StepWork {
   double clock_before = 0.0;
   double max_move2 = 0.0, max_disp2 = 0.0;
   bool forces_done = false;  // the force pass ran in step_parallel
+  Balance balance;           // the split of the blocks between the threads, kept across steps
 };
 
 void Engine::StepWorkDeleter::operator()(StepWork* w) const { delete w; }
@@ -1093,7 +1171,7 @@ void Engine::step_begin(StepWork& w, bool need_stress) {
     w.max_move2 = ahead_.max_move2, w.max_disp2 = ahead_.max_disp2;
     drifted_ahead_ = false;  // consumed (end_forces sets it again)
   }
-  begin_forces(w.f, true, w.stress);  // after the swap: it points into the arrays
+  begin_forces(w.f, true, w.stress, &w.balance);  // after the swap: it points into the arrays
   w.drift = Drift{dt, half, sx, sy, rdt, hly, box_};
 }
 
@@ -1119,12 +1197,14 @@ void Engine::step_parallel(StepWork& w, Team& team) {
     const Drift local = w.drift;
     const Drift::Arrays now = f.now;
     const double *fx = p_.fx.data(), *fy = p_.fy.data();
-    const auto [b0, b1] = block_range(nb, thread_id(), team_size());
+    const double t_start = f.balance ? seconds_now() : 0.0;
+    const auto [b0, b1] = f.range(thread_id(), team_size());
     for (std::size_t b = b0; b < b1; ++b) {
       double move2 = 0.0, disp2 = 0.0;
       drift_in_place(b * kBlock, std::min(n, (b + 1) * kBlock), local, fx, fy, now, move2, disp2);
       f.sums[b].move2 = move2, f.sums[b].disp2 = disp2;
     }
+    if (f.balance) f.balance->busy[thread_id()].busy += seconds_now() - t_start;
   }
   team.wait(team_size());
   double m = 0.0, d = 0.0;
@@ -1150,12 +1230,13 @@ bool Engine::step_check(StepWork& w) {
 
 void Engine::step_rebuild(StepWork& w) {
   build_list(true);
-  begin_forces(w.f, true, w.stress);  // the arrays were permuted and reallocated
+  begin_forces(w.f, true, w.stress, &w.balance);  // the arrays were permuted and reallocated
   parallel_forces(w.f);
 }
 
 void Engine::step_end(StepWork& w) {
   end_forces(w.f);
+  if (w.f.balance) w.f.balance->rebalance();
   time_ += params_.dt;
   ++step_;
   if (w.stress) stress_step_ = step_;
