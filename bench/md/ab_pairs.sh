@@ -3,9 +3,12 @@
 #
 # usage: bench/md/ab_pairs.sh ab OLD_BENCH NEW_BENCH PAIRS THREADS PACKING.xyz V0 [STEPS=20000]
 #        bench/md/ab_pairs.sh scaling BENCH PAIRS PACKING.xyz V0 [STEPS=20000]
+#        bench/md/ab_pairs.sh scaling-best BENCH PAIRS PACKING.xyz V0 [STEPS=20000]
 # ab: OLD and NEW md_bench binaries back to back (the order alternating), PAIRS pairs, each pair's
 #     ratio new / old and their median. scaling: one thread then two threads of one binary, the
-#     ratios 2T / 1T.
+#     ratios 2T / 1T. scaling-best: the same with one thread run on CPU 0 and on CPU 1 and the
+#     faster of the two taken (the VM's vCPUs often differ in speed for minutes; pinned to a slow
+#     one, "one core" would flatter the two-thread ratio).
 # One-thread runs are pinned to CPU $PIN_CPU (default 1). A two-thread run counts only if the rest
 # of the machine stayed idle during it: another process on one of the two cores makes every
 # barrier wait a time slice. The check is from /proc/stat (busy CPU time of the whole machine
@@ -30,8 +33,12 @@ quiet_run() {  # quiet_run CMD... -> CMD's first stdout line, then "clean" or "d
 print('clean' if busy - $u - $s < 0.15 else 'dirty')"
 }
 rate() {  # rate BENCH THREADS XYZ V0 STEPS -> "atom-steps/s status"
-  local out
-  if [[ $2 == 1 ]]; then
+  local out a b
+  if [[ $2 == best1 ]]; then  # one thread on each CPU in turn, the faster of the two
+    a=$(taskset -c 0 "$1" "$3" "$5" 1 "$4" | cut -d, -f6)
+    b=$(taskset -c 1 "$1" "$3" "$5" 1 "$4" | cut -d, -f6)
+    echo "$(python3 -c "print(max($a, $b))") clean"
+  elif [[ $2 == 1 ]]; then
     echo "$(taskset -c "$pin" "$1" "$3" "$5" 1 "$4" | cut -d, -f6) clean"
   else
     out=$(quiet_run "$1" "$3" "$5" "$2" "$4")
@@ -59,5 +66,6 @@ pairs() {  # pairs LABEL_A LABEL_B PAIRS CMD_A... -- CMD_B...  (CMD: arguments o
 case ${1:-} in
   ab) pairs old new "$4" "$2" "$5" "$6" "$7" "${8:-20000}" -- "$3" "$5" "$6" "$7" "${8:-20000}" ;;
   scaling) pairs 1T 2T "$3" "$2" 1 "$4" "$5" "${6:-20000}" -- "$2" 2 "$4" "$5" "${6:-20000}" ;;
+  scaling-best) pairs best1T 2T "$3" "$2" best1 "$4" "$5" "${6:-20000}" -- "$2" 2 "$4" "$5" "${6:-20000}" ;;
   *) sed -n '4,7p' "$0"; exit 2 ;;
 esac
