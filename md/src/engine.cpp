@@ -20,9 +20,9 @@
 
 #ifdef _OPENMP
 #include <omp.h>
+#endif
 #if defined(__x86_64__)
 #include <immintrin.h>
-#endif
 #endif
 
 namespace md {
@@ -570,11 +570,11 @@ const bool g_log_zone_v4 = __builtin_cpu_supports("x86-64-v4");
 #endif
 
 // The drift (see Drift) of the particles [i0, i1), in a loop without branches
-// (LeesEdwardsBox::wrap is written with selects), so that it vectorises. The two maxima are reduced as the bits of
-// non-negative doubles, which order like int64 (a vectorisable reduction; max is exact, so the
-// order changes nothing): move2 is the largest |v dt|^2 (+inf for a NaN), disp2 the largest
-// non-affine displacement^2 (a NaN ignored, as by std::max). kInPlace: reads and writes the
-// arrays `to` (x0.. unused), else reads x0.. and writes `to`.
+// (LeesEdwardsBox::wrap is written with selects), so that it vectorises. The two maxima are
+// reduced as the bits of non-negative doubles, which order like int64 (a vectorisable
+// reduction; max is exact, so the order changes nothing): move2 is the largest |v dt|^2 (+inf
+// for a NaN), disp2 the largest non-affine displacement^2 (a NaN ignored, as by std::max).
+// kInPlace: reads and writes the arrays x.. (x0.. unused), else reads x0.. and writes x...
 template <bool kInPlace>
 inline __attribute__((always_inline)) void drift_body(
     std::size_t i0, std::size_t i1, const Drift& d, const double* __restrict fx,
@@ -740,7 +740,9 @@ struct Engine::Team {
     std::atomic<unsigned> v{0};
   };
   Word arrived, generation, sleepers, go;
-  std::vector<Word> done, passes, fin;  // per thread: the last pass it finished / began; step
+  // per thread: the last force pass it finished (done) and began (passes); the last step of
+  // run() it finished (fin)
+  std::vector<Word> done, passes, fin;
   explicit Team(int nthreads)
       : done(static_cast<std::size_t>(nthreads)), passes(static_cast<std::size_t>(nthreads)),
         fin(static_cast<std::size_t>(nthreads)) {}
@@ -812,10 +814,6 @@ int team_size() {
 }
 }  // namespace
 
-// One force pass, split so that step() can run it inside the parallel region of the drift:
-// begin_forces (serial: arguments and the per-block sums), run_forces (called by every thread of
-// an enclosing parallel region: orphaned worksharing loops), end_forces (serial: the
-// block-ordered reduction into obs_).
 // The split of the blocks between the threads of run(), balanced from each thread's measured
 // work: on this VM the two vCPUs often run this code at different speeds for minutes (one up to
 // 1.4-1.5 times slower), and an even split then runs at the slower one's pace. Every kPasses
@@ -860,6 +858,10 @@ double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// One force pass, split so that step() can run it inside the parallel region of the drift:
+// begin_forces (serial: arguments and the per-block sums), run_forces (called by every thread of
+// an enclosing parallel region: orphaned worksharing loops), end_forces (serial: the
+// block-ordered reduction into obs_).
 struct Engine::ForcePass {
   ForceArgs a;
   int mode = 2;
@@ -1111,13 +1113,14 @@ void Engine::compute_forces_and_kick(bool kick, bool stress) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// One step in three parts, so that run() can keep one parallel region over many steps:
+// One step in parts, so that run() can keep one parallel region over many steps:
 // step_begin (serial): the cell update (barostat scaling from the stress at t, offset advance),
 // the aging clock, the drift done ahead swapped in, the force pass's arguments; step_parallel
 // (every thread of the team): the drift unless done ahead, then the force pass unless the move
-// check fails or the list must be rebuilt; step_end (serial): the move check, the rebuild (only
-// outside a region: step_end returns true and run() leaves the region for it), the reduction
-// and the checks. The operations, and so the bits, are those of one step() call each.
+// check fails or the list must be rebuilt; step_check (serial): the move check, true if the
+// list must be rebuilt first (step_rebuild, outside a region: run() leaves its region for it);
+// step_end (serial): the reduction and the checks. The operations, and so the bits, are those
+// of one step() call each.
 struct Engine::StepWork {
   ForcePass f;
   Drift drift;       // the drift in place (when not done ahead)

@@ -1,7 +1,7 @@
 // md/src/protocols.cpp -- preparation and shear drivers.
-#include <algorithm>
 #include "md/protocols.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
