@@ -46,7 +46,14 @@ constexpr std::size_t kParallelMin = 2048;
 // cache), 1.12 at 9000, 1.24 at 12000, 1.13 at 27000-30000. The bits are the same either way.
 std::atomic<std::size_t> g_scatter_min{8192};
 std::atomic<std::ptrdiff_t> g_split{-1};  // set_thread_split: < 0 adaptive
-int nthreads_for(std::size_t n) { return n < kParallelMin ? 1 : std::max(1, core::threads()); }
+int nthreads_for(std::size_t n) {
+#ifdef _OPENMP
+  return n < kParallelMin ? 1 : std::max(1, core::threads());
+#else
+  (void)n;
+  return 1;  // built without OpenMP: every loop on the calling thread
+#endif
+}
 
 std::string num(double v) {
   std::ostringstream s;
@@ -195,6 +202,7 @@ void Engine::build_list(bool sort) {
   count.resize(n);
   const double skin = params_.skin;
   const int nt = nthreads_for(n);
+  (void)nt;  // used by the pragmas only
   for (;;) {
     if (w.rows.size() < n * cap) w.rows.resize(n * cap);  // never read before written
     std::int32_t* rows = w.rows.data();
@@ -1306,7 +1314,8 @@ void Engine::run(std::int64_t k, bool need_stress_last) {
           team.finish(t, it);
           continue;
         }
-        team.await_finish(nt, it);  // the step's parallel work is done
+        team.await_finish(team_size(), it);  // the step's parallel work is done (the team
+                                             // OpenMP gave, which may be smaller than nt)
         try {
           if (step_check(w)) {
             rebuild = stop = true;  // finished outside the region
