@@ -27,6 +27,10 @@ endif()
 if(AGINGSHEAR_NATIVE)
   target_compile_options(agingshear_warnings INTERFACE -march=native)
 endif()
+if(NOT AGINGSHEAR_OPENMP)
+  # the OpenMP pragmas are meant to be ignored in a serial build
+  target_compile_options(agingshear_warnings INTERFACE -Wno-unknown-pragmas)
+endif()
 
 # ---- dependencies (all from Debian's packages; ./run.sh installs them) -------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

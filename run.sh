@@ -4,10 +4,12 @@
 #   ./run.sh demo    install what is missing, build (Release), run the default demo -> runs/demo/
 #   ./run.sh test    install what is missing, build (Release), run the whole test suite (CTest)
 #   ./run.sh asan    the same tests in a Debug build with -fsanitize=address,undefined
+#   ./run.sh serial  the same tests in a Release build without OpenMP (AGINGSHEAR_OPENMP=OFF)
 #   ./run.sh build   install what is missing and build only
 #   ./run.sh deps    install the Debian packages only (idempotent; quiet when all is there)
 #
-# Builds go to build/ (Release) and build-asan/ (sanitizers). The executable is build/agingshear.
+# Builds go to build/ (Release), build-asan/ (sanitizers) and build-serial/ (no OpenMP). The
+# executable is build/agingshear.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -61,5 +63,6 @@ case "$job" in
   test) deps; build build; tests build ;;
   asan) deps; build build-asan -DCMAKE_BUILD_TYPE=Debug -DAGINGSHEAR_SANITIZE=ON; \
         ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 tests build-asan ;;
-  *) echo "usage: ./run.sh demo|test|asan|build|deps" >&2; exit 2 ;;
+  serial) deps; build build-serial -DAGINGSHEAR_OPENMP=OFF; tests build-serial ;;
+  *) echo "usage: ./run.sh demo|test|asan|serial|build|deps" >&2; exit 2 ;;
 esac
