@@ -200,7 +200,6 @@ class Engine {
   Engine() = default;
   void build_list(bool sort);
   struct ForcePass;  // engine.cpp
-  ForcePass begin_forces(bool kick, bool stress);
   struct Balance;  // engine.cpp: run()'s split of the blocks between the threads
   void begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance = nullptr);
   struct StepWork;  // engine.cpp: one step's arguments and results, between its parts

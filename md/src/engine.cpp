@@ -896,12 +896,6 @@ struct Engine::ForcePass {
   Drift::Arrays now, to;  // the particles' arrays, and where the drift ahead writes
 };
 
-Engine::ForcePass Engine::begin_forces(bool kick, bool stress) {
-  ForcePass f;
-  begin_forces(f, kick, stress);
-  return f;
-}
-
 // Fills f, reusing its buffers (no allocation on a step once they have grown).
 void Engine::begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance) {
   f.n = p_.size();
@@ -1114,7 +1108,8 @@ void Engine::parallel_forces(ForcePass& f) {
 }
 
 void Engine::compute_forces_and_kick(bool kick, bool stress) {
-  ForcePass f = begin_forces(kick, stress);
+  ForcePass f;
+  begin_forces(f, kick, stress);
   parallel_forces(f);
   end_forces(f);
   if (stress) stress_step_ = step_;

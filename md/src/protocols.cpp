@@ -102,7 +102,8 @@ ShearEnd run_shear(Engine& e, const ShearSpec& spec, ShearObserver& obs) {
     // it on every step anyway, and the trajectory does not depend on it.
     const std::int64_t now = e.step_count();
     auto until = [&](std::int64_t every) { return every > 0 ? every - now % every : last - now; };
-    const std::int64_t cap = std::max<std::int64_t>(1, 4'000'000 / std::max<std::int64_t>(1, static_cast<std::int64_t>(e.particles().size())));
+    const auto n = static_cast<std::int64_t>(e.particles().size());
+    const std::int64_t cap = std::max<std::int64_t>(1, 4'000'000 / std::max<std::int64_t>(1, n));
     const std::int64_t chunk =
         std::min({last - now, until(spec.sample_every), until(spec.snapshot_every),
                   until(spec.good_state_every), until(spec.checkpoint_every), cap});
