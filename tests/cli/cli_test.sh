@@ -71,5 +71,15 @@ check "md trace after SIGTERM ends with a whole line" test "$(tail -c 1 "$tmp/in
 check "md trace rows after SIGTERM have 16 fields" awk -F, 'NF != 16 { bad = 1 } END { exit bad }' "$tmp/int/trace.csv"
 unset AGINGSHEAR_PYTHON
 
+# The benchmark figures' scripts draw from the CSV files committed in bench/results (where the
+# plotting stack is installed; the bench scripts themselves are not run here).
+here=$(cd "$(dirname "$0")/../.." && pwd)
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  for fig in placement size_scan; do
+    /usr/bin/python3 "$here/plots/md_$fig.py" "$here/bench/results/md_${fig}_pass9.csv" "$tmp/$fig.png" 2>"$tmp/$fig.err"
+    check "plots/md_$fig.py draws bench/results/md_${fig}_pass9.csv" test -s "$tmp/$fig.png"
+  done
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
