@@ -4,7 +4,8 @@
 // tile = K replicates the packing K x K times (N -> K^2 N) for the size scan; tile = KxM, K times
 // in x and M times in y (N -> K M N). stress = 1 computes the stress on every step (as before
 // the third pass); 0 skips it (fixed volume needs none). Environment: MD_BENCH_SPLIT=B fixes the
-// two-thread split at block B (see md::set_thread_split).
+// two-thread split at block B (see md::set_thread_split); MD_BENCH_SKIN=S sets the list skin
+// (default 0.5; it changes how often the list is rebuilt, not the forces).
 // Shears the packing (repulsion + dissipation; aging attraction if v0 > 0, G = log(1+s/30)),
 // dt = 0.01, skin 0.5, fixed volume (as the LAMMPS deck), and prints one CSV line:
 //   n,threads,v0,steps,seconds,atom_steps_per_s,rebuilds,bytes_per_particle,cpu_seconds
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
   md::Params p;
   p.v0 = v0;
   p.barostat = md::Barostat::none;
+  if (const char* sk = std::getenv("MD_BENCH_SKIN")) p.skin = std::atof(sk);  // the list skin (default 0.5)
   md::Engine e = md::start_shear(s.particles, s.box, p, constant_g ? aging::Aging{aging::Constant{1.0}, false} : aging::Aging{aging::Logarithmic{30.0, 0.0}, false}, rate);
   for (long k = 0; k < warm; ++k) e.step(stress);  // fixed volume: no stress needed
   const auto r0 = e.rebuilds();
