@@ -41,11 +41,11 @@ int main(int argc, char** argv) {
   // MD_BENCH_SPLIT=B: on two threads, thread 1 starts at block B (of 256 disks) in every pass
   // instead of the measured balance (md::set_thread_split; the results are the same bits)
   if (const char* split = std::getenv("MD_BENCH_SPLIT")) md::set_thread_split(std::atol(split));
-  md::Snapshot s = md::read_xyz(argv[1]);
   if (tile < 1 || tile_y < 1) {
     std::fprintf(stderr, "md_bench: tile must be K or KxM with K, M >= 1, not '%s'\n", tiles.c_str());
     return 2;
   }
+  md::Snapshot s = md::read_xyz(argv[1]);
   if (tile > 1 || tile_y > 1) {
     const md::Particles a = s.particles;
     const std::size_t n0 = a.size();
