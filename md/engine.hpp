@@ -122,9 +122,11 @@ double stable_dt_estimate(const Params& p, double g_max, double s_min);
 //! The results are the same bits either way. Default 8192; 0 always scatters.
 void set_scatter_threshold(std::size_t n);
 std::size_t scatter_threshold();
-//! For tests: on two threads, thread 1 starts at block first_of_thread1 (of 256 particles,
-//! clamped to leave each thread one) in every pass; negative (the default): Engine::run balances
-//! the split from the threads' measured work. The results are the same bits for any split.
+//! For tests and benchmarks: on two threads, thread 1 starts at block first_of_thread1 (of 256
+//! particles, at most the number of blocks) in every pass; 0 or the number of blocks leaves one
+//! thread nothing to do but the signals (bench/md/split_probe.sh measures the two-thread step's
+//! cost that way). Negative (the default): Engine::run balances the split from the threads'
+//! measured work. The results are the same bits for any split.
 void set_thread_split(std::ptrdiff_t first_of_thread1);
 
 class Engine {

@@ -932,7 +932,7 @@ void Engine::begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance
   } else {
     for (int t = 0; t <= f.nt; ++t) f.bounds[t] = block_range(f.nb, t, f.nt).first;
     if (fixed >= 0 && f.nt == 2 && f.nb > 1)
-      f.bounds[1] = std::clamp<std::size_t>(static_cast<std::size_t>(fixed), 1, f.nb - 1);
+      f.bounds[1] = std::min(static_cast<std::size_t>(fixed), f.nb);  // 0 or nb: one thread idles
   }
   f.balance = fixed < 0 && f.nt > 1 ? balance : nullptr;
   if (f.n >= g_scatter_min.load(std::memory_order_relaxed)) {

@@ -75,9 +75,10 @@ unset AGINGSHEAR_PYTHON
 # plotting stack is installed; the bench scripts themselves are not run here).
 here=$(cd "$(dirname "$0")/../.." && pwd)
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
-  for fig in placement size_scan; do
-    /usr/bin/python3 "$here/plots/md_$fig.py" "$here/bench/results/md_${fig}_pass9.csv" "$tmp/$fig.png" 2>"$tmp/$fig.err"
-    check "plots/md_$fig.py draws bench/results/md_${fig}_pass9.csv" test -s "$tmp/$fig.png"
+  for run in placement_pass9 size_scan_pass9 split_probe_pass10 cache_sim_pass10; do
+    fig=${run%_pass*}
+    /usr/bin/python3 "$here/plots/md_$fig.py" "$here/bench/results/md_$run.csv" "$tmp/$fig.png" 2>"$tmp/$fig.err"
+    check "plots/md_$fig.py draws bench/results/md_$run.csv" test -s "$tmp/$fig.png"
   done
 fi
 

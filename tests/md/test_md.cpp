@@ -548,7 +548,8 @@ TEST(Integrator, RunEqualsStepsAcrossRebuilds) {
 }
 
 // Any split of the blocks between two threads gives the same bits (run() moves the split to
-// balance the threads' measured work): forced splits far from even, below the scatter threshold
+// balance the threads' measured work): forced splits far from even (and all blocks on one
+// thread, the other only signalling), below the scatter threshold
 // (3200 disks, 13 blocks) and above it (9800 disks), with and without the barostat.
 TEST(Integrator, AnyThreadSplitGivesTheSameBits) {
   for (int k : {4, 7}) {
@@ -556,7 +557,7 @@ TEST(Integrator, AnyThreadSplitGivesTheSameBits) {
     const std::ptrdiff_t nb = static_cast<std::ptrdiff_t>((p.size() + 255) / 256);
     for (Barostat baro : {Barostat::none, Barostat::normal}) {
       const auto ref = shear_trace(p, box, baro, 1);
-      for (std::ptrdiff_t first : {std::ptrdiff_t{1}, nb / 3, nb - 2}) {
+      for (std::ptrdiff_t first : {std::ptrdiff_t{0}, std::ptrdiff_t{1}, nb / 3, nb - 2, nb}) {
         SCOPED_TRACE(std::to_string(p.size()) + " disks, thread 1 from block " + std::to_string(first));
         set_thread_split(first);
         const auto split = shear_trace(p, box, baro, 2);
