@@ -28,18 +28,27 @@ work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 n0=$(head -1 "$packing" | tr -d ' ')
 warm=20
 read -ra tl <<< "$tiles"
-jobs=0
-for t in "${tl[@]}"; do
+for t in "${tl[@]}"; do  # all checked before any run starts
   [[ $t =~ ^[1-9][0-9]*x[1-9][0-9]*$ ]] || { echo "cache_sim: tiling '$t' is not KxM" >&2; exit 2; }
+done
+pids=() names=()
+finish() {  # waits for the runs started so far; a failed one stops the script with its log
+  for i in "${!pids[@]}"; do
+    wait "${pids[$i]}" || { echo "cache_sim: the run of ${names[$i]} failed:" >&2; tail -5 "$work/${names[$i]}.log" >&2; exit 1; }
+  done
+  pids=() names=()
+}
+for t in "${tl[@]}"; do
   k=$(( ${t%x*} * ${t#*x} ))
   steps=$(( atom_steps / (n0 * k) - warm )); (( steps >= 10 )) || steps=10
   echo "$steps" > "$work/$t.steps"
+  echo "cache_sim: $t ($(( n0 * k )) disks, $steps + $warm steps)" >&2
   valgrind --tool=cachegrind --cache-sim=yes --D1="$d1" --LL="$ll" --cachegrind-out-file="$work/$t.cg" \
     "$bench" "$packing" "$steps" 1 0 "$warm" 0.002 "$t" > "$work/$t.out" 2> "$work/$t.log" &
-  if (( ++jobs % 2 == 0 )); then wait; fi
-  echo "cache_sim: $t ($(( n0 * k )) disks, $steps + $warm steps) started" >&2
+  pids+=($!) names+=("$t")
+  (( ${#pids[@]} < 2 )) || finish
 done
-wait
+finish
 python3 - "$work" "$out.csv" "$n0" "$warm" "${tl[@]}" <<'PY'
 import re, sys
 work, out, n0, warm, tiles = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5:]
