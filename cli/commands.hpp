@@ -28,13 +28,15 @@ struct RunOptions {
   std::uint64_t seed = 1;           //!< --seed N
   int threads = 0;                  //!< --threads N (0 = all cores)
   bool quiet = false;               //!< --quiet
+  bool no_plot = false;             //!< --no-plot: CSV only, no figures
 };
 
-//! Adds --config, --set, --out (default `default_out`), --seed, --threads, --quiet to `cmd`.
+//! Adds --config, --set, --out (default `default_out`), --seed, --threads, --quiet, --no-plot
+//! to `cmd`.
 std::shared_ptr<RunOptions> add_run_options(CLI::App* cmd, std::string default_out);
 
-//! Defaults text -> file -> --set overrides, validated. Also applies --threads and --quiet,
-//! and creates the output directory.
+//! Defaults text -> file -> --set overrides, validated. Also applies --threads, --quiet and
+//! --no-plot, and creates the output directory.
 core::Config resolve_config(std::string_view defaults_toml, const RunOptions& opt);
 
 //! Adds a `defaults` subcommand to a tool that prints its documented default configuration.

@@ -3,6 +3,7 @@
 
 #include "cli/commands.hpp"
 #include "core/atomic_file.hpp"
+#include "core/plot.hpp"
 #include "core/progress.hpp"
 #include "core/run_info.hpp"
 #include "core/threads.hpp"
@@ -12,8 +13,7 @@ namespace cli {
 std::shared_ptr<RunOptions> add_run_options(CLI::App* cmd, std::string default_out) {
   auto opt = std::make_shared<RunOptions>();
   opt->out = std::move(default_out);
-  cmd->add_option("--config", opt->config_file, "TOML configuration file (keys as in `defaults`)")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--config", opt->config_file, "TOML configuration file (keys as in `defaults`)");
   cmd->add_option("--set", opt->sets,
                   "Override one key: --set KEY=VALUE, VALUE a TOML value (repeatable), "
                   "e.g. --set aging.kind=log --set 'pt.rates=[1e-3,1e-2]'")
@@ -23,12 +23,14 @@ std::shared_ptr<RunOptions> add_run_options(CLI::App* cmd, std::string default_o
   cmd->add_option("--threads", opt->threads, "Threads (0 = all cores); results do not depend on it")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", opt->quiet, "No progress line or informational output");
+  cmd->add_flag("--no-plot", opt->no_plot, "Write the CSV files only, no PNG figures (saves ~2.5 s a run)");
   return opt;
 }
 
 core::Config resolve_config(std::string_view defaults_toml, const RunOptions& opt) {
   core::set_quiet(opt.quiet);
   core::set_threads(opt.threads);
+  core::set_plots_enabled(!opt.no_plot);
   auto cfg = core::Config::from_defaults(defaults_toml);
   if (!opt.config_file.empty()) cfg.merge_file(opt.config_file);
   for (const auto& s : opt.sets) cfg.set(s);
@@ -64,11 +66,14 @@ std::unique_ptr<CLI::App> make_app() {
   auto* demo = app->add_subcommand("demo", "Run the default demo (every tier's quick look) into --out");
   auto out = std::make_shared<std::string>("runs/demo");
   auto quiet = std::make_shared<bool>(false);
+  auto no_plot = std::make_shared<bool>(false);
   demo->add_option("--out", *out, "Output root")->capture_default_str();
   demo->add_flag("--quiet,-q", *quiet, "No progress line");
-  demo->callback([out, quiet] {
+  demo->add_flag("--no-plot", *no_plot, "CSV files only, no figures");
+  demo->callback([out, quiet, no_plot] {
     for (auto args : demo_steps(*out)) {
       if (*quiet) args.push_back("--quiet");
+      if (*no_plot) args.push_back("--no-plot");
       std::string line = "agingshear";
       for (const auto& a : args) line += " " + a;
       std::cerr << "demo: " << line << "\n";

@@ -1,6 +1,7 @@
 // cli/md_commands.cpp -- the `agingshear md` tools: prepare, shear, forces, export-lammps.
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/growing_csv.hpp"
 #include "core/plot.hpp"
 #include "core/progress.hpp"
 #include "core/run_info.hpp"
@@ -98,76 +100,84 @@ fs::path resolve_from(const fs::path& from) {
   return from;
 }
 
-// The files of md shear. trace.csv grows with the run: its first write (at the first checkpoint)
-// creates it atomically with the rows so far; every later checkpoint appends only the rows sampled
-// since (formatted once, when sampled), so a run of days costs O(rows) in time and memory, not a
-// rewrite of the whole trace per checkpoint. A checkpoint's trace always ends at its step; only a
-// hard kill during an append can leave a partial last line (SIGINT/SIGTERM write a checkpoint).
+// The columns of trace.csv (extend at the end only: tools read them by name).
+const std::vector<std::string> kTraceColumns = {
+    "t", "strain", "sigma_xy", "p_xx", "p_yy", "l_y", "contacts", "mean_g", "kinetic", "sigma_xy_diss",
+    "sigma_yx_diss", "sigma_xy_kin", "sigma_xx", "sigma_yy", "offset", "step", "min_distance_ratio"};
+
+// The files of md shear. trace.csv grows with the run (core::GrowingCsv): created at the first
+// checkpoint, appended at every later one; a resumed run first continues the trace of the run it
+// resumes (its rows up to the checkpoint's step). At a checkpoint the trace is written before
+// the checkpoint itself, so a kill between the two leaves rows past the checkpoint (dropped on
+// resume), never a checkpoint past the trace. run.json is rewritten at every checkpoint too
+// ("finished": false until the end), so even a killed run leaves its description.
 class ShearFiles : public md::ShearObserver {
  public:
-  ShearFiles(fs::path out, std::string meta, const md::Engine& e, bool quiet, std::int64_t last)
+  ShearFiles(fs::path out, std::string meta, bool quiet, std::int64_t last, std::function<void()> on_checkpoint)
       : out_(std::move(out)), meta_(std::move(meta)), progress_("md shear", double(last), quiet, "steps"),
-        first_(e.step_count()) {}
+        trace_(out_ / "trace.csv", kTraceColumns, "step"), on_checkpoint_(std::move(on_checkpoint)) {}
 
+  //! Continues the trace of the run being resumed (up to its checkpoint at `step`).
+  std::size_t resume_trace(const fs::path& earlier, std::int64_t step) {
+    return trace_.resume(earlier, double(step));
+  }
   void sample(const md::Engine& e, const md::Analysis& a) override {
     const auto& o = e.last();
     const double n = double(e.particles().size());
-    const double row[] = {e.time(), e.strain(), o.interaction.xy, o.p_xx(), o.p_yy(), e.box().ly,
-                          double(o.contacts), a.mean_g, o.kinetic_energy / n, o.dissipative.xy,
-                          o.dissipative.yx, o.kinetic.xy, o.interaction.xx, o.interaction.yy,
-                          e.box().offset, double(e.step_count())};
-    bool comma = false;
-    for (double v : row) {
-      if (comma) pending_ += ',';
-      pending_ += core::format_double(v);
-      comma = true;
-    }
-    pending_ += '\n';
-    ++rows_;
+    trace_.add({e.time(), e.strain(), o.interaction.xy, o.p_xx(), o.p_yy(), e.box().ly, double(o.contacts),
+                a.mean_g, o.kinetic_energy / n, o.dissipative.xy, o.dissipative.yx, o.kinetic.xy,
+                o.interaction.xx, o.interaction.yy, e.box().offset, double(e.step_count()),
+                a.min_distance_ratio});
     progress_.set(double(e.step_count()));
   }
   void snapshot(const md::Engine& e) override {
     write_text(out_ / ("snap_" + step_name(e.step_count()) + ".xyz"), xyz_text(e));
   }
   void checkpoint(const md::Engine& e, const std::string& state) override {
-    md::write_checkpoint(out_ / "checkpoint.bin", meta_, state);
-    write_trace();
+    trace_.flush();
     write_text(out_ / "last.xyz", xyz_text(e));
+    md::write_checkpoint(out_ / "checkpoint.bin", meta_, state);
+    if (on_checkpoint_) on_checkpoint_();
   }
   void unstable(const std::string& good) override {
+    // the trace may now run past the good state: the resume drops those rows
+    trace_.flush();
     md::write_checkpoint(out_ / "checkpoint.bin", meta_, good);
-    write_trace();
-  }
-  void write_trace() {
-    const fs::path path = out_ / "trace.csv";
-    if (!started_) {
-      write_text(path, "t,strain,sigma_xy,p_xx,p_yy,l_y,contacts,mean_g,kinetic,sigma_xy_diss,"
-                       "sigma_yx_diss,sigma_xy_kin,sigma_xx,sigma_yy,offset,step\n" + pending_);
-      started_ = true;
-    } else if (!pending_.empty()) {
-      std::ofstream f(path, std::ios::binary | std::ios::app);
-      f.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
-      f.flush();
-      if (!f) throw core::Error("cannot append to " + path.string());
-    }
-    pending_.clear();
   }
   void finish() { progress_.finish(); }
-  std::size_t rows() const { return rows_; }
 
  private:
   fs::path out_;
   std::string meta_;
   core::Progress progress_;
-  std::int64_t first_;
-  std::string pending_;  // formatted rows not yet in trace.csv
-  std::size_t rows_ = 0;
-  bool started_ = false;
+  core::GrowingCsv trace_;
+  std::function<void()> on_checkpoint_;
 };
 
-void run_shear(const RunOptions& opt, const std::string& from_arg) {
+// The files a shear run writes into its folder (removed by --fresh before a new run there).
+bool is_shear_output(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name == "trace.csv" || name == "checkpoint.bin" || name == "last.xyz" || name == "run.json" ||
+         name == "trace.png" || name == "last.png" ||
+         (name.rfind("snap_", 0) == 0 && p.extension() == ".xyz");
+}
+
+// run.json of the run being resumed (empty if there is none or it is not an md shear run).
+nlohmann::json earlier_run(const fs::path& dir) {
+  std::ifstream f(dir / "run.json");
+  if (!f) return {};
+  try {
+    nlohmann::json j = nlohmann::json::parse(f);
+    if (j.value("tool", "") == "md shear") return j;
+  } catch (const std::exception&) {
+  }
+  return {};
+}
+
+void run_shear(const RunOptions& opt, const std::string& from_arg, bool fresh) {
   const fs::path from = resolve_from(from_arg);
   const bool resume = md::is_checkpoint(from);
+  const fs::path out = opt.out;
   md::CheckpointData ck;
   core::Config cfg = resolve_config(md::default_toml(), opt);
   if (resume) {
@@ -178,12 +188,18 @@ void run_shear(const RunOptions& opt, const std::string& from_arg) {
     if (!opt.config_file.empty()) cfg.merge_file(opt.config_file);
     for (const auto& s : opt.sets) cfg.set(s);
   }
-  core::RunInfo info("md shear", cfg, opt.seed, core::threads());
+  const fs::path from_dir = fs::absolute(from).parent_path();
+  const bool own_folder = resume && fs::equivalent(out, from_dir);
+  // A new run would replace the files of the one in this folder: only on request.
+  const bool replace = !own_folder && fs::exists(out / "checkpoint.bin");
+  if (replace && !fresh)
+    throw core::Error(out.string() + " already holds a run (checkpoint.bin); continue it with --from " +
+                      out.string() + " --out " + out.string() +
+                      ", or start over there with --fresh (its files are replaced)");
   md::Params params = md::params_from_config(cfg);
   const md::ShearSpec spec = md::shear_from_config(cfg);
   const aging::Aging ag = aging::from_config(cfg, 0.0);
   const double rate = cfg.get_double("md.rate");
-  const fs::path out = opt.out;
 
   auto make_engine = [&]() {
     if (resume) {
@@ -196,12 +212,57 @@ void run_shear(const RunOptions& opt, const std::string& from_arg) {
     return md::start_shear(s.particles, s.box, params, ag, rate);
   };
   md::Engine e = make_engine();
+  cfg.set("md.n=" + std::to_string(e.particles().size()));  // what runs, not the prepare default
+  if (replace)  // only now: the input is read and every parameter is valid
+    for (const auto& entry : fs::directory_iterator(out))
+      if (entry.is_regular_file() && is_shear_output(entry.path())) fs::remove(entry.path());
   const std::int64_t last = md::target_steps(spec, params.dt, rate);
-  if (e.step_count() >= last)
-    core::warn("md shear: the checkpoint is already at step " + std::to_string(e.step_count()) +
-               " >= the target " + std::to_string(last) + "; raise md.strain or md.time");
+  if (e.step_count() >= last) {
+    // A finished run resumed with the same target: nothing to do, nothing written.
+    core::warn("md shear: " + from.string() + " is already at step " + std::to_string(e.step_count()) +
+               " (strain " + std::to_string(e.strain()) + "), the target is step " + std::to_string(last) +
+               "; nothing done (raise md.strain or md.time to go on)");
+    return;
+  }
+
+  // run.json: the whole run, segment by segment (a resumed run continues the earlier one's).
+  const nlohmann::json before = resume ? earlier_run(from_dir) : nlohmann::json::object();
+  const nlohmann::json before_results = before.value("results", nlohmann::json::object());
+  nlohmann::json segments = nlohmann::json::array();
+  for (const auto& seg : before_results.value("segments", nlohmann::json::array()))
+    if (seg.value("first_step", std::int64_t{0}) < e.step_count()) segments.push_back(seg);
+  const std::string origin = before_results.value("from", from.string());
+  const double wall_before = before_results.value("wall_seconds_total", before.value("wall_seconds", 0.0));
+  core::RunInfo info("md shear", cfg, opt.seed, core::threads());
+  const std::int64_t first_step = e.step_count();
+  auto describe = [&](bool finished, bool stopped) {
+    nlohmann::json seg = {{"from", from.string()}, {"first_step", first_step}, {"last_step", e.step_count()},
+                          {"threads", core::threads()}, {"wall_seconds", info.elapsed_seconds()}};
+    nlohmann::json all = segments;
+    all.push_back(seg);
+    info.result("from", origin);
+    info.result("resumed", resume);
+    info.result("segments", all);
+    info.result("wall_seconds_total", wall_before + info.elapsed_seconds());
+    info.result("steps", e.step_count());
+    info.result("strain", e.strain());
+    info.result("target_steps", last);
+    info.result("rebuilds", e.rebuilds());
+    info.result("finished", finished);
+    info.result("stopped", stopped);
+    info.result("bytes_per_particle", e.bytes_per_particle());
+    info.write(out);
+  };
+
   core::install_stop_handler();
-  ShearFiles files(out, cfg.to_toml(), e, opt.quiet, last);
+  ShearFiles files(out, cfg.to_toml(), opt.quiet, last, [&] { describe(false, false); });
+  if (resume) {
+    const fs::path earlier = from_dir / "trace.csv";
+    const std::size_t kept = files.resume_trace(earlier, e.step_count());
+    if (kept == 0 && e.step_count() > 0)
+      core::warn("md shear: no trace.csv beside " + from.string() + "; the trace starts at step " +
+                 std::to_string(e.step_count()));
+  }
   md::ShearEnd end;
   try {
     end = md::run_shear(e, spec, files);
@@ -211,19 +272,12 @@ void run_shear(const RunOptions& opt, const std::string& from_arg) {
                       (out / "checkpoint.bin").string() + ")");
   }
   files.finish();
-  info.result("from", from.string());
-  info.result("resumed", resume);
-  info.result("steps", e.step_count());
-  info.result("strain", e.strain());
-  info.result("rebuilds", e.rebuilds());
-  info.result("stopped", end == md::ShearEnd::stopped);
-  info.result("bytes_per_particle", e.bytes_per_particle());
-  info.write(out);
+  describe(end == md::ShearEnd::done, end == md::ShearEnd::stopped);
   core::plot("md_trace.py", {(out / "trace.csv").string(), (out / "trace.png").string()});
   core::plot("md_snapshot.py", {(out / "last.xyz").string(), (out / "last.png").string()});
   if (end == md::ShearEnd::stopped)
-    core::info("md shear: stopped at step " + std::to_string(e.step_count()) + "; resume with `agingshear md shear --from " +
-               (out / "checkpoint.bin").string() + " --out DIR`");
+    core::info("md shear: stopped at step " + std::to_string(e.step_count()) + "; continue with `agingshear md shear --from " +
+               out.string() + " --out " + out.string() + "`");
   else
     core::info("md shear: " + std::to_string(e.step_count()) + " steps, strain " + std::to_string(e.strain()) +
                " -> " + (out / "trace.csv").string());
@@ -310,7 +364,11 @@ void register_md(CLI::App& app) {
   auto sopt = add_run_options(shear, "runs/md-shear");
   auto from = std::make_shared<std::string>();
   shear->add_option("--from", *from, "A packing (.xyz), a checkpoint (.bin) or a folder holding one")->required();
-  shear->callback([sopt, from] { run_shear(*sopt, *from); });
+  auto fresh = std::make_shared<bool>(false);
+  shear->add_flag("--fresh", *fresh,
+                  "Start a new run in an --out folder that holds an earlier one (its trace, snapshots and "
+                  "checkpoint are replaced); without it such a run is refused");
+  shear->callback([sopt, from, fresh] { run_shear(*sopt, *from, *fresh); });
 
   auto* forces = group->add_subcommand(
       "forces", "Per-particle forces (forces.csv) and stress (stress.csv) of one configuration");
@@ -334,7 +392,7 @@ void register_md(CLI::App& app) {
 void demo_steps_md(std::vector<std::vector<std::string>>& steps, const std::string& out_root) {
   const std::string prep = out_root + "/md-prepare", shear = out_root + "/md-shear";
   steps.push_back({"md", "prepare", "--out", prep, "--set", "md.n=400"});
-  steps.push_back({"md", "shear", "--from", prep, "--out", shear, "--set", "md.rate=0.01", "--set",
+  steps.push_back({"md", "shear", "--fresh", "--from", prep, "--out", shear, "--set", "md.rate=0.01", "--set",
                    "md.strain=1.0", "--set", "md.sample_every=50"});
 }
 

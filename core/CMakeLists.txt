@@ -1,6 +1,7 @@
 add_library(core
   src/config.cpp
   src/csv.cpp
+  src/growing_csv.cpp
   src/atomic_file.cpp
   src/run_info.cpp
   src/progress.cpp

@@ -13,8 +13,12 @@
 
 namespace core {
 
-//! Runs `python3 plots/<script> args...`; returns true if the script succeeded.
+//! Runs `python3 plots/<script> args...`; returns true if the script succeeded. Returns false
+//! at once, silently, while figures are switched off (--no-plot).
 bool plot(const std::string& script, const std::vector<std::string>& args);
+//! Switches figures on or off for the process (every run command's --no-plot).
+void set_plots_enabled(bool on);
+bool plots_enabled();
 //! The plots directory in use.
 std::filesystem::path plots_dir();
 

@@ -63,9 +63,13 @@ struct Params {
   double pressure = 0.2;       //!< target P of the barostat
   double barostat_tau = 10.0;  //!< tau_p
   double barostat_modulus = 4.0;  //!< M, a modulus scale (see header)
-  // instability detection
+  // instability detection: only what a blow-up shows (docs/md.md, "Instability detection")
   double max_step_move = 0.2;  //!< largest |v dt| allowed in one step
-  double min_distance_ratio = 0.5;  //!< smallest d/S allowed for a pair in contact (0: off)
+  double max_kinetic = 1.0;    //!< largest kinetic energy per disk relative to the flow (runaway)
+  //! Smallest d/S allowed for a pair in contact (0: off, the default). Deep overlaps are not a
+  //! blow-up in this model: aged contacts in tension let force chains carry several times the
+  //! mean contact force (docs/md.md); a user may still want a geometric stop.
+  double min_distance_ratio = 0.0;
 
   //! Throws core::Error naming the key (prefix + field) of the first invalid value.
   void validate(const std::string& prefix = "md.") const;
@@ -101,6 +105,7 @@ struct Analysis {
   double kinetic_energy = 0.0;    //!< (1/2) sum m v^2 (lab frame)
   double mean_g = 0.0;            //!< mean G(tau) over contacts
   std::int64_t contacts = 0;
+  double min_distance_ratio = 1.0; //!< smallest d/S over the contacts (1 with none)
   std::vector<double> g_tot;      //!< per particle (current order): mean G over its contacts
 };
 
@@ -136,7 +141,8 @@ class Engine {
   Engine(Params params, aging::Aging aging, Particles particles, LeesEdwardsBox box);
 
   //! One velocity Verlet step (see header). Throws InstabilityError (state left as after the
-  //! failing step) on non-finite values, a too large move or an overlap beyond the limit.
+  //! failing step) on non-finite values, a too large move, a kinetic energy beyond
+  //! max_kinetic per disk, or (if min_distance_ratio > 0) an overlap beyond that limit.
   //! need_stress = false skips the stress sums (last().interaction, dissipative, kinetic keep
   //! the values of step stress_step()); every other bit of the state and of last() is the same.
   //! With a barostat on the stress is always computed; turning a barostat on right after a step

@@ -116,8 +116,11 @@ Config Config::from_defaults(std::string_view default_toml) {
 }
 
 void Config::merge_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw Error("--config " + file.string() + ": no such file");
+  if (std::filesystem::is_directory(file, ec)) throw Error("--config " + file.string() + ": is a folder, not a TOML file");
   std::ifstream in(file);
-  if (!in) throw Error("cannot read config file '" + file.string() + "'");
+  if (!in) throw Error("--config " + file.string() + ": cannot be read");
   std::stringstream ss;
   ss << in.rdbuf();
   merge_text(ss.str(), file.string());

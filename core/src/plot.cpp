@@ -38,7 +38,12 @@ const char* plotting_unavailable() {
                        "the CSV files are written, the PNG is not";
 }
 
+bool g_plots_enabled = true;
+
 }  // namespace
+
+void set_plots_enabled(bool on) { g_plots_enabled = on; }
+bool plots_enabled() { return g_plots_enabled; }
 
 std::filesystem::path plots_dir() {
   if (const char* env = std::getenv("AGINGSHEAR_PLOTS")) return env;
@@ -46,6 +51,7 @@ std::filesystem::path plots_dir() {
 }
 
 bool plot(const std::string& script, const std::vector<std::string>& args) {
+  if (!g_plots_enabled) return false;
   if (const char* why = plotting_unavailable()) {
     static bool warned = false;
     if (!warned) warn(why);

@@ -23,8 +23,9 @@ skin = 0.5               # Verlet-list skin
 barostat = "normal"      # md shear: "normal" (L_y holds p_yy = P, L_x fixed) or "none" (fixed volume)
 barostat_tau = 10.0      # barostat time tau_p: d ln L_y/dt = (p_yy - P)/(M tau_p)
 barostat_modulus = 4.0   # barostat modulus scale M (relaxation time ~ tau_p M / M_true)
-max_step_move = 0.2      # instability: largest displacement allowed in one step
-min_distance_ratio = 0.5 # instability: smallest d/(R_i+R_j) allowed in a contact (0: off)
+max_step_move = 0.2      # instability: largest displacement of a disk in one step
+max_kinetic = 1.0        # instability: largest kinetic energy per disk relative to the flow (runaway; steady shear at gdot = 0.1 has 0.016)
+min_distance_ratio = 0.0 # optional stop: smallest d/(R_i+R_j) allowed in a contact (0: off; deep overlaps are physical here, see docs/md.md)
 sample_every = 100       # md shear: steps between rows of trace.csv
 snapshot_every = 0       # md shear: steps between snapshots (0: only the last)
 checkpoint_every = 100000  # md shear: steps between checkpoints (0: only at the end or on a signal)
@@ -49,6 +50,7 @@ Params params_from_config(const core::Config& cfg) {
   p.barostat_tau = cfg.get_double("md.barostat_tau");
   p.barostat_modulus = cfg.get_double("md.barostat_modulus");
   p.max_step_move = cfg.get_double("md.max_step_move");
+  p.max_kinetic = cfg.get_double("md.max_kinetic");
   p.min_distance_ratio = cfg.get_double("md.min_distance_ratio");
   constexpr Barostat barostats[] = {Barostat::normal, Barostat::none};
   p.barostat = barostats[core::choice("md.barostat", cfg.get_string("md.barostat"), {"normal", "none"})];

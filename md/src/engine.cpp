@@ -76,6 +76,7 @@ void Params::validate(const std::string& prefix) const {
   core::require(std::isfinite(barostat_tau) && barostat_tau > 0.0, prefix + "barostat_tau", barostat_tau, "must be > 0");
   core::require(std::isfinite(barostat_modulus) && barostat_modulus > 0.0, prefix + "barostat_modulus", barostat_modulus, "must be > 0");
   core::require(std::isfinite(max_step_move) && max_step_move > 0.0, prefix + "max_step_move", max_step_move, "must be > 0");
+  core::require(std::isfinite(max_kinetic) && max_kinetic > 0.0, prefix + "max_kinetic", max_kinetic, "must be > 0");
   core::require(min_distance_ratio >= 0.0 && min_distance_ratio < 1.0, prefix + "min_distance_ratio", min_distance_ratio, "must be in [0, 1)");
 }
 
@@ -1250,6 +1251,12 @@ void Engine::step_end(StepWork& w) {
       (w.stress && (!std::isfinite(obs_.interaction.xy) || !std::isfinite(obs_.interaction.yy))))
     throw InstabilityError("md: unstable at step " + std::to_string(step_) + " (t = " + num(time_) +
                            "): non-finite forces or velocities. " + advice());
+  const double kinetic_per_disk = obs_.kinetic_energy / static_cast<double>(std::max<std::size_t>(1, p_.size()));
+  if (kinetic_per_disk > params_.max_kinetic)
+    throw InstabilityError("md: unstable at step " + std::to_string(step_) + " (t = " + num(time_) +
+                           "): energy runaway, kinetic energy per disk " + num(kinetic_per_disk) +
+                           " relative to the flow (limit md.max_kinetic = " + num(params_.max_kinetic) +
+                           "). " + advice());
   if (params_.min_distance_ratio > 0.0 && obs_.min_distance_ratio < params_.min_distance_ratio)
     throw InstabilityError("md: unstable at step " + std::to_string(step_) + " (t = " + num(time_) +
                            "): two disks overlap to d/(R_i+R_j) = " + num(obs_.min_distance_ratio) +
@@ -1388,6 +1395,7 @@ Analysis Engine::analyze(bool per_particle) const {
       box_.minimum_image(dx, dy);
       const double d = std::sqrt(dx * dx + dy * dy), s = p_.radius[i] + p_.radius[j];
       r.potential_energy += el.evaluate(d, s).energy;
+      r.min_distance_ratio = std::min(r.min_distance_ratio, d / s);
       if (params_.v0 > 0.0) r.potential_energy += g * well.evaluate(d, s).energy;
       sum_g += g;
       ++r.contacts;
@@ -1506,7 +1514,8 @@ Params get_params(Reader& r) {
     *v = r.get<double>();
   return p;
 }
-static_assert(sizeof(Params) == 12 * sizeof(double), "Params changed: update put_params / get_params");
+// max_kinetic is not in the state (a newer key; a resumed run takes it from its configuration).
+static_assert(sizeof(Params) == 13 * sizeof(double), "Params changed: update put_params / get_params");
 static_assert(sizeof(LeesEdwardsBox) == 4 * sizeof(double) && sizeof(StepObservables) == 15 * sizeof(double),
               "a raw-written state struct has padding or changed: write it field by field");
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/error.hpp"
@@ -44,6 +45,7 @@ PrepareResult prepare_packing(std::size_t n, const Params& params, const Prepare
   q.barostat = Barostat::isotropic;
   q.barostat_tau = spec.tau;
   q.min_distance_ratio = 0.0;  // random starts overlap a lot
+  q.max_kinetic = std::numeric_limits<double>::max();  // and push disks apart fast at first
   Engine e(q, aging::Aging{aging::Constant{0.0}, false}, std::move(p), box);
   PrepareResult r;
   double e_prev = -1.0;
