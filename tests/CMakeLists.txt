@@ -20,3 +20,5 @@ endforeach()
 
 # End-to-end checks of the command line (exit codes, messages, optional plots).
 add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:agingshear>)
+# md shear interrupted (SIGINT, SIGTERM, SIGKILL, a torn trace) and resumed: the same bytes.
+add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:agingshear>)

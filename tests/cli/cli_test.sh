@@ -30,6 +30,23 @@ check "gmax < 1 exits 2" test "$rc" -eq 2
 check "gmax message names key and range" grep -q "aging.gmax = 0.5 .*>= 1" "$tmp/err2"
 check "nothing written on range error" test ! -e "$tmp/bad2/aging_curve.csv"
 
+# A missing --config file, an unknown option, a missing required one: exit 2, one line, our words.
+"$bin" aging curve --out "$tmp/bad4" --config "$tmp/none.toml" 2>"$tmp/err4"; rc=$?
+check "missing --config file exits 2" test "$rc" -eq 2
+check "missing --config message is one line naming the file" bash -c "test \$(wc -l <'$tmp/err4') -eq 1 && grep -q 'agingshear: error: --config .*none.toml: no such file' '$tmp/err4'"
+check "nothing written for a missing --config" test ! -e "$tmp/bad4"
+"$bin" aging curve --bogus 2>"$tmp/err5"; rc=$?
+check "unknown option exits 2 with one line" bash -c "test $rc -eq 2 && test \$(wc -l <'$tmp/err5') -eq 1 && grep -q '^agingshear: error: ' '$tmp/err5'"
+"$bin" md shear --out "$tmp/bad6" 2>"$tmp/err6"; rc=$?
+check "missing --from exits 2 with one line" bash -c "test $rc -eq 2 && test \$(wc -l <'$tmp/err6') -eq 1 && grep -q -- '--from' '$tmp/err6'"
+
+# --no-plot: CSV and run.json, no PNG, no python started (quiet about matplotlib too).
+"$bin" aging curve --quiet --no-plot --out "$tmp/np" 2>"$tmp/npwarn"; rc=$?
+check "--no-plot run exits 0" test "$rc" -eq 0
+check "--no-plot writes the CSV" test -s "$tmp/np/aging_curve.csv"
+check "--no-plot writes no PNG" test ! -e "$tmp/np/aging_curve.png"
+check "--no-plot warns about nothing" test ! -s "$tmp/npwarn"
+
 # Wrong type.
 "$bin" aging curve --out "$tmp/bad3" --set curve.points=abc 2>"$tmp/err3"; rc=$?
 check "wrong type exits 2" test "$rc" -eq 2
@@ -68,7 +85,7 @@ wait "$pid"; rc=$?
 check "md shear stops on SIGTERM with exit 0" test "$rc" -eq 0
 check "md shear stopped before the end" grep -q '"stopped": true' "$tmp/int/run.json"
 check "md trace after SIGTERM ends with a whole line" test "$(tail -c 1 "$tmp/int/trace.csv" | od -An -c | tr -d ' ')" = '\n'
-check "md trace rows after SIGTERM have 16 fields" awk -F, 'NF != 16 { bad = 1 } END { exit bad }' "$tmp/int/trace.csv"
+check "md trace rows after SIGTERM have 17 fields" awk -F, 'NF != 17 { bad = 1 } END { exit bad }' "$tmp/int/trace.csv"
 unset AGINGSHEAR_PYTHON
 
 # The benchmark figures' scripts draw from the CSV files committed in bench/results (where the
