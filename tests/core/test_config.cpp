@@ -117,7 +117,9 @@ TEST(Config, FileMergeAndSetOrder) {
   msg = error_of([&] { c.merge_file(file); });
   EXPECT_NE(msg.find(file.string() + ":1"), std::string::npos) << msg;
   msg = error_of([&] { c.merge_file(dir / "missing.toml"); });
-  EXPECT_NE(msg.find("cannot read"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("missing.toml: no such file"), std::string::npos) << msg;
+  msg = error_of([&] { c.merge_file(dir); });
+  EXPECT_NE(msg.find("is a folder"), std::string::npos) << msg;
   std::filesystem::remove_all(dir);
 }
 

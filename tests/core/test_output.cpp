@@ -11,6 +11,7 @@
 #include "core/config.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/growing_csv.hpp"
 #include "core/rng.hpp"
 #include "core/run_info.hpp"
 
@@ -122,3 +123,43 @@ TEST(RunInfo, WritesParametersVersionSeed) {
 }
 
 }  // namespace
+
+// GrowingCsv: rows written at flushes, and a resume that keeps the rows up to the checkpoint.
+TEST(GrowingCsv, ResumeKeepsRowsUpToTheKeyAndDropsATornLine) {
+  const auto dir = std::filesystem::temp_directory_path() / "agingshear_test_growing";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto read = [](const std::filesystem::path& p) {
+    std::ifstream f(p);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  {
+    core::GrowingCsv g(dir / "a.csv", {"t", "step"}, "step");
+    g.add({0.5, 10});
+    g.flush();
+    g.add({1.5, 20});
+    g.add({2.5, 30});
+    g.flush();
+    EXPECT_EQ(read(dir / "a.csv"), "t,step\n0.5,10\n1.5,20\n2.5,30\n");
+  }
+  {  // a kill during an append leaves a partial line; the checkpoint was at step 20
+    std::ofstream f(dir / "a.csv", std::ios::app);
+    f << "3.5,4";
+  }
+  core::GrowingCsv g(dir / "a.csv", {"t", "step"}, "step");
+  EXPECT_EQ(g.resume(dir / "a.csv", 20), 2u);
+  EXPECT_EQ(read(dir / "a.csv"), "t,step\n0.5,10\n1.5,20\n");
+  g.add({2.5, 30});
+  g.flush();
+  EXPECT_EQ(read(dir / "a.csv"), "t,step\n0.5,10\n1.5,20\n2.5,30\n");
+  // into another file, from an older version with fewer columns: padded with nan
+  core::GrowingCsv wide(dir / "b.csv", {"t", "step", "extra"}, "step");
+  EXPECT_EQ(wide.resume(dir / "a.csv", 1e9), 3u);
+  EXPECT_EQ(read(dir / "b.csv"), "t,step,extra\n0.5,10,nan\n1.5,20,nan\n2.5,30,nan\n");
+  // a file of another kind is refused, a missing one is no rows
+  core::GrowingCsv other(dir / "c.csv", {"x", "step"}, "step");
+  EXPECT_THROW(other.resume(dir / "a.csv", 20), core::Error);
+  EXPECT_EQ(other.resume(dir / "missing.csv", 20), 0u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.csv"));
+  std::filesystem::remove_all(dir);
+}
