@@ -88,14 +88,16 @@ check "md trace after SIGTERM ends with a whole line" test "$(tail -c 1 "$tmp/in
 check "md trace rows after SIGTERM have 17 fields" awk -F, 'NF != 17 { bad = 1 } END { exit bad }' "$tmp/int/trace.csv"
 unset AGINGSHEAR_PYTHON
 
-# The benchmark figures' scripts draw from the CSV files committed in bench/results (where the
-# plotting stack is installed; the bench scripts themselves are not run here).
+# The machine probes' figure scripts draw from the CSV files committed in
+# bench/machine_probes/results (where the plotting stack is installed; the probes themselves are
+# not run here).
 here=$(cd "$(dirname "$0")/../.." && pwd)
+probes=bench/machine_probes
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   for run in placement_pass9 size_scan_pass9 split_probe_pass10 cache_sim_pass10; do
     fig=${run%_pass*}
-    /usr/bin/python3 "$here/plots/md_$fig.py" "$here/bench/results/md_$run.csv" "$tmp/$fig.png" 2>"$tmp/$fig.err"
-    check "plots/md_$fig.py draws bench/results/md_$run.csv" test -s "$tmp/$fig.png"
+    /usr/bin/python3 "$here/$probes/md_$fig.py" "$here/$probes/results/md_$run.csv" "$tmp/$fig.png" 2>"$tmp/$fig.err"
+    check "$probes/md_$fig.py draws $probes/results/md_$run.csv" test -s "$tmp/$fig.png"
   done
 fi
 

@@ -1,4 +1,4 @@
-"""The MD engine's cost per atom-step against N (one core), from bench/md/size_scan.sh. Left:
+"""The MD engine's cost per atom-step against N (one core), from bench/machine_probes/size_scan.sh. Left:
 ns per atom-step, every run and the median per N. Right: the same relative to the untiled
 packing run just before and after each size (the VM's cores change speed by the minute; the
 ratio cancels that), every run and the median per N.
@@ -9,7 +9,7 @@ import os
 import statistics
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "plots"))  # plots/common.py
 from common import plt, read_csv, save, usage  # noqa: E402
 
 usage(2, "SCAN.csv OUT.png")

@@ -1,4 +1,4 @@
-// bench/md/md_pingpong.cpp -- the round trip of one cache line between two CPUs.
+// bench/machine_probes/md_pingpong.cpp -- the round trip of one cache line between two CPUs.
 //
 // usage: md_pingpong [CPU_A=0] [CPU_B=1] [trips=200000]
 // Two threads, pinned to CPU_A and CPU_B, hand a counter back and forth through two atomics on
@@ -6,7 +6,7 @@
 // the mean round trip in nanoseconds: "round_trip_ns,<value>". One round trip is two transfers
 // of a line between the cores, so half of it is what a thread pays, at the least, to read a line
 // the other core has just written. On a VM this depends on where the host runs the two vCPUs at
-// that moment (bench/md/placement_scan.sh records it beside the engine's two-thread speed-up).
+// that moment (bench/machine_probes/placement_scan.sh records it beside the engine's two-thread speed-up).
 #include <pthread.h>
 #include <sched.h>
 

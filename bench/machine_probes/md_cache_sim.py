@@ -1,5 +1,5 @@
 """Simulated cache misses of the MD engine's step per atom-step, by phase and system size, from
-bench/md/cache_sim.sh (cachegrind: 48 KiB L1 data cache, 1 MiB last level standing for the L2);
+bench/machine_probes/cache_sim.sh (cachegrind: 48 KiB L1 data cache, 1 MiB last level standing for the L2);
 left: misses of the last level, middle: of the L1, right: instructions.
 
 usage: md_cache_sim.py SIM.csv OUT.png
@@ -8,7 +8,7 @@ import csv
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "plots"))  # plots/common.py
 from common import plt, read_csv, save, usage  # noqa: E402
 
 usage(2, "SIM.csv OUT.png")

@@ -1,13 +1,13 @@
 """The MD engine's two-thread speed-up (against the faster vCPU's one-thread run of the same
 sample) against the cache-line round trip between the two vCPUs, from
-bench/md/placement_scan.sh; left: one point per sample, right: both against time.
+bench/machine_probes/placement_scan.sh; left: one point per sample, right: both against time.
 
 usage: md_placement.py SCAN.csv OUT.png
 """
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "plots"))  # plots/common.py
 from common import plt, read_csv, save, usage  # noqa: E402
 
 usage(2, "SCAN.csv OUT.png")

@@ -1,7 +1,7 @@
 #!/bin/bash
-# bench/md/size_scan.sh -- the engine's cost per atom-step against N, one core.
+# bench/machine_probes/size_scan.sh -- the engine's cost per atom-step against N, one core.
 #
-# usage: bench/md/size_scan.sh BUILD_DIR PACKING.xyz [REPS=3] [OUT=size_scan] [CPU=1]
+# usage: bench/machine_probes/size_scan.sh BUILD_DIR PACKING.xyz [REPS=3] [OUT=size_scan] [CPU=1]
 # BUILD_DIR: a build with -DAGINGSHEAR_BENCHMARKS=ON. The packing (the 3000-disk bench packing of
 # run_lammps_bench.sh, say) is tiled K times in x and M times in y (md_bench's tile argument KxM)
 # for N from 1 to 25 times its size, 24000 / (K M) steps each (at least 1500), so that each run
@@ -9,7 +9,7 @@
 # (default 1), and each size run sits between two runs of the untiled packing (8000 steps): the
 # VM's vCPUs change speed for a minute at a time, so the cost is also given relative to the mean
 # of those two neighbours. Writes OUT.csv (columns: n,tiles,rep,steps,ns_per_atom_step,
-# ref_ns_per_atom_step,relative,bytes_per_particle) and OUT.png (plots/md_size_scan.py).
+# ref_ns_per_atom_step,relative,bytes_per_particle) and OUT.png (md_size_scan.py).
 set -euo pipefail
 if (( $# < 2 )); then sed -n 3,13p "$0"; exit 2; fi
 build=$1 packing=$2 reps=${3:-3} out=${4:-size_scan} cpu=${5:-1}
@@ -41,5 +41,5 @@ print(f'{$n0 * $k},$t,$rep,$steps,{$ns:.2f},{ref:.2f},{$ns / ref:.3f},$bpp')")
   done
 done
 py=${AGINGSHEAR_PYTHON:-$( [[ -x /usr/bin/python3 ]] && echo /usr/bin/python3 || echo python3 )}
-"$py" "$here/../../plots/md_size_scan.py" "$out.csv" "$out.png"
+"$py" "$here/md_size_scan.py" "$out.csv" "$out.png"
 echo "wrote $out.csv and $out.png"

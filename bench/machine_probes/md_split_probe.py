@@ -1,5 +1,5 @@
 """What the MD engine's two-thread step costs beyond the work it splits, from
-bench/md/split_probe.sh: per sample, the two-thread code path with all blocks on thread 0
+bench/machine_probes/split_probe.sh: per sample, the two-thread code path with all blocks on thread 0
 (against one thread on CPU 0), the same with the top block moved to thread 1 (against its ideal,
 blocks / (blocks - 1) of the former), and the even split against the faster one-thread run.
 
@@ -8,7 +8,7 @@ usage: md_split_probe.py PROBE.csv OUT.png
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "plots"))  # plots/common.py
 from common import plt, read_csv, save, usage  # noqa: E402
 
 usage(2, "PROBE.csv OUT.png")

@@ -1,4 +1,4 @@
-// bench/md/md_cpu_gaps.cpp -- how often, and for how long, each CPU stops running this process.
+// bench/machine_probes/md_cpu_gaps.cpp -- how often, and for how long, each CPU stops running this process.
 //
 // usage: md_cpu_gaps [seconds=3] [CPU...=0 1]
 // One thread per CPU (pinned), all at once, reads the clock in a loop for the given time and
@@ -6,7 +6,7 @@
 // the host preempting a vCPU), and the share of the time they took. Prints one CSV line per CPU:
 //   cpu,seconds,gaps_2us,gaps_10us,gaps_100us,gaps_1ms,lost_percent,mean_gap_us
 // A one-thread run loses that share; a two-thread step of tens of microseconds waits for a gap
-// on either CPU (docs/md.md, "Ninth pass").
+// on either CPU (bench/results/NOTES.md, ninth pass).
 #include <pthread.h>
 #include <sched.h>
 

@@ -1,8 +1,8 @@
 #!/bin/bash
-# bench/md/gap_split_check.sh -- does the data crossing between the two threads cost the
+# bench/machine_probes/gap_split_check.sh -- does the data crossing between the two threads cost the
 # two-thread step at small N?
 #
-# usage: bench/md/gap_split_check.sh BUILD_DIR PACKING.xyz [REPS=6] [STEPS=5000]
+# usage: bench/machine_probes/gap_split_check.sh BUILD_DIR PACKING.xyz [REPS=6] [STEPS=5000]
 # From the packing (the 3000-disk bench packing, say) it keeps the 2816 lowest disks (11 blocks
 # of 256) and stacks two copies in y with an empty strip of about 10 above each, so that no pair
 # joins the two copies. A: as built, the two-thread split fixed at block 11 (MD_BENCH_SPLIT), so
@@ -13,7 +13,7 @@
 set -euo pipefail
 if (( $# < 2 )); then sed -n 3,14p "$0"; exit 2; fi
 build=$1 packing=$2 reps=${3:-6} steps=${4:-5000}
-bench=$build/bench/md/md_bench pp=$build/bench/md/md_pingpong
+bench=$build/bench/md/md_bench pp=$build/bench/machine_probes/md_pingpong
 for f in "$bench" "$pp"; do [[ -x $f ]] || { echo "gap_split_check: $f missing (build with -DAGINGSHEAR_BENCHMARKS=ON)" >&2; exit 2; }; done
 [[ -r $packing ]] || { echo "gap_split_check: cannot read $packing" >&2; exit 2; }
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT

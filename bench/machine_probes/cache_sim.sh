@@ -1,7 +1,7 @@
 #!/bin/bash
-# bench/md/cache_sim.sh -- simulated cache misses of the engine's step, per phase and atom-step.
+# bench/machine_probes/cache_sim.sh -- simulated cache misses of the engine's step, per phase and atom-step.
 #
-# usage: bench/md/cache_sim.sh BUILD_DIR PACKING.xyz [TILES="1x1 2x2 3x3 4x3 3x4 4x4"]
+# usage: bench/machine_probes/cache_sim.sh BUILD_DIR PACKING.xyz [TILES="1x1 2x2 3x3 4x3 3x4 4x4"]
 #                              [ATOM_STEPS=5400000] [OUT=cache_sim]
 # BUILD_DIR: a build with -DAGINGSHEAR_BENCHMARKS=ON (uses bench/md/md_bench). Each tiling KxM of
 # the packing (md_bench's tile argument) runs one thread under valgrind's cachegrind, about
@@ -11,7 +11,7 @@
 # models neither hardware prefetch nor the L3, and runs the AVX2 clones (valgrind has no
 # AVX-512), so its counts are not times; but they are the same on every run, which timings on
 # this VM are not. Two runs at a time (one per core). Writes OUT.csv (columns:
-# n,tiles,steps,phase,instr,d1_miss,ll_miss; per atom-step) and OUT.png (plots/md_cache_sim.py).
+# n,tiles,steps,phase,instr,d1_miss,ll_miss; per atom-step) and OUT.png (md_cache_sim.py).
 # The phases, by function: kernel (entry_math*, log_zone*), pair_sums (force_range*: the batch
 # set-up, the per-particle sums and the scatter), gather (run_forces: Newton's third law, the
 # kick, the drift done ahead), drift (drift_*), rebuild (build_list, build_reverse), other.
@@ -85,5 +85,5 @@ for t in tiles:
 open(out, "w").write("\n".join(rows) + "\n")
 PY
 py=${AGINGSHEAR_PYTHON:-$( [[ -x /usr/bin/python3 ]] && echo /usr/bin/python3 || echo python3 )}
-"$py" "$here/../../plots/md_cache_sim.py" "$out.csv" "$out.png"
+"$py" "$here/md_cache_sim.py" "$out.csv" "$out.png"
 echo "wrote $out.csv and $out.png"

@@ -1,4 +1,4 @@
-// bench/md/md_two_engines.cpp -- two independent one-thread engines in one process.
+// bench/machine_probes/md_two_engines.cpp -- two independent one-thread engines in one process.
 //
 // usage: md_two_engines PACKING.xyz [steps=20000] [reps=4]
 // Each repetition shears the packing on one thread pinned to CPU 0, then on CPU 1 (each alone),
@@ -6,7 +6,7 @@
 // dissipation, the md_bench workload, 1000 warm-up steps). Prints the four rates per repetition
 // (M atom-steps/s). If the pair runs as fast as alone, sharing the process, its allocator and
 // the two cores costs nothing, and what a two-thread run of one system loses comes from splitting
-// that system between the threads (docs/md.md, "Ninth pass").
+// that system between the threads (bench/results/NOTES.md, ninth pass).
 #include <pthread.h>
 #include <sched.h>
 
