@@ -1,6 +1,14 @@
 # md: tier 3, 2D soft-disk molecular dynamics with contact aging under Lees-Edwards shear.
 add_library(md
   src/engine.cpp
+  src/neighbour_list.cpp
+  src/pair_kernel.cpp
+  src/pair_kernel_avx512.cpp
+  src/drift.cpp
+  src/force_pass.cpp
+  src/integrator.cpp
+  src/analysis.cpp
+  src/state_io.cpp
   src/io.cpp
   src/protocols.cpp
   src/config.cpp)
