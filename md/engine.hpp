@@ -120,19 +120,12 @@ class InstabilityError : public core::Error {
 //! mass 1/2, omega^2 = 2 k_max); g_max is the largest G expected, s_min the smallest R_i + R_j.
 double stable_dt_estimate(const Params& p, double g_max, double s_min);
 
-//! Performance tuning, process-wide: from this many particles on, the force pass adds each pair
-//! force to its partner's sum while the pair's batch is in cache (a gain once the state outgrows
-//! the cache: 1.11-1.24 times on one core at N = 9000-30000 here), below it the partners'
-//! sums are gathered from per-entry forces afterwards (faster while everything is in cache).
-//! The results are the same bits either way. Default 8192; 0 always scatters.
-void set_scatter_threshold(std::size_t n);
-std::size_t scatter_threshold();
-//! For tests and benchmarks: on two threads, thread 1 starts at block first_of_thread1 (of 256
-//! particles, at most the number of blocks) in every pass; 0 or the number of blocks leaves one
-//! thread nothing to do but the signals (bench/md/split_probe.sh measures the two-thread step's
-//! cost that way). Negative (the default): Engine::run balances the split from the threads'
-//! measured work. The results are the same bits for any split.
-void set_thread_split(std::ptrdiff_t first_of_thread1);
+// (The performance knobs of the force pass, for tests and benchmarks: md/tuning.hpp.)
+
+namespace detail {
+struct Team;     // md/src/team.hpp: the threads of a step's parallel region
+struct Balance;  // md/src/team.hpp: run()'s split of the blocks between the threads
+}  // namespace detail
 
 class Engine {
  public:
@@ -208,13 +201,11 @@ class Engine {
   Engine() = default;
   void build_list(bool sort);
   struct ForcePass;  // engine.cpp
-  struct Balance;  // engine.cpp: run()'s split of the blocks between the threads
-  void begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance = nullptr);
+  void begin_forces(ForcePass& f, bool kick, bool stress, detail::Balance* balance = nullptr);
   struct StepWork;  // engine.cpp: one step's arguments and results, between its parts
   void step_begin(StepWork& w, bool need_stress);
-  struct Team;  // engine.cpp
-  void run_forces(ForcePass& f, Team& team);
-  void step_parallel(StepWork& w, Team& team);
+  void run_forces(ForcePass& f, detail::Team& team);
+  void step_parallel(StepWork& w, detail::Team& team);
   bool step_check(StepWork& w);
   void step_rebuild(StepWork& w);
   void step_end(StepWork& w);

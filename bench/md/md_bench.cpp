@@ -17,6 +17,7 @@
 
 #include "core/threads.hpp"
 #include "md/engine.hpp"
+#include "md/tuning.hpp"
 #include "md/io.hpp"
 #include "md/protocols.hpp"
 

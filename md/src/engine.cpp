@@ -9,6 +9,7 @@
 
 #include "core/validate.hpp"
 #include "md/src/internal.hpp"
+#include "md/tuning.hpp"
 
 namespace md {
 
@@ -38,6 +39,7 @@ void Particles::resize(std::size_t n) {
 void set_scatter_threshold(std::size_t n) { g_scatter_min.store(n); }
 void set_thread_split(std::ptrdiff_t first_of_thread1) { g_split.store(first_of_thread1); }
 std::size_t scatter_threshold() { return g_scatter_min.load(); }
+std::ptrdiff_t thread_split() { return g_split.load(); }
 
 double stable_dt_estimate(const Params& p, double g_max, double s_min) {
   AgingWell w{p.v0, p.alpha};

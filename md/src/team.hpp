@@ -9,6 +9,7 @@
 #include "md/src/internal.hpp"
 
 namespace md {
+namespace detail {
 
 
 // Synchronisation inside the step's parallel region, without libgomp's barriers: those (and an
@@ -23,7 +24,7 @@ namespace md {
 //   wait(nt): a barrier of the whole team of nt threads.
 //   mark_done(t, p) / wait_done_below(t, p): thread t has finished its pair pass of pass p / wait
 //   until every thread below t has (the gather's dependence, see run_forces).
-struct Engine::Team {
+struct Team {
   struct alignas(64) Word {
     std::atomic<unsigned> v{0};
   };
@@ -87,7 +88,7 @@ struct Engine::Team {
 // passes each boundary between neighbouring threads moves by one block towards the busier
 // thread's side if that lowers the larger of the two predicted times by more than 3 %. The
 // split changes which thread computes a block, never what is computed or in which order.
-struct Engine::Balance {
+struct Balance {
   static constexpr int kPasses = 16;
   struct alignas(64) Slot {
     double busy = 0.0;  // seconds of work (waits excluded) since the last rebalance
@@ -122,4 +123,5 @@ struct Engine::Balance {
 };
 
 
+}  // namespace detail
 }  // namespace md

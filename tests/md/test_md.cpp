@@ -19,6 +19,7 @@
 #include "md/fast_log.hpp"
 #include "md/io.hpp"
 #include "md/protocols.hpp"
+#include "md/tuning.hpp"
 
 using namespace md;
 
@@ -559,9 +560,11 @@ TEST(Integrator, AnyThreadSplitGivesTheSameBits) {
       const auto ref = shear_trace(p, box, baro, 1);
       for (std::ptrdiff_t first : {std::ptrdiff_t{0}, std::ptrdiff_t{1}, nb / 3, nb - 2, nb}) {
         SCOPED_TRACE(std::to_string(p.size()) + " disks, thread 1 from block " + std::to_string(first));
-        set_thread_split(first);
-        const auto split = shear_trace(p, box, baro, 2);
-        set_thread_split(-1);
+        std::vector<double> split;
+        {
+          const ScopedThreadSplit forced(first);
+          split = shear_trace(p, box, baro, 2);
+        }
         expect_same_bits(ref, split);
       }
     }
@@ -600,13 +603,16 @@ TEST(Integrator, RunReportsAnInstabilityAsStepDoes) {
 // The pair-force scatter (set_scatter_threshold) changes no bit: the same sums in the same order.
 TEST(Integrator, ScatterAndGatherGiveTheSameBits) {
   const auto [p, box] = tiled_packing(4);
-  const std::size_t keep = scatter_threshold();
-  set_scatter_threshold(0);  // always scatter
-  const auto scattered = shear_trace(p, box, Barostat::none, 1);
-  const auto scattered2 = shear_trace(p, box, Barostat::none, 2);
-  set_scatter_threshold(std::size_t(1) << 40);  // never
-  const auto gathered = shear_trace(p, box, Barostat::none, 1);
-  set_scatter_threshold(keep);
+  std::vector<double> scattered, scattered2, gathered;
+  {
+    const ScopedScatterThreshold always(0);
+    scattered = shear_trace(p, box, Barostat::none, 1);
+    scattered2 = shear_trace(p, box, Barostat::none, 2);
+  }
+  {
+    const ScopedScatterThreshold never(std::size_t(1) << 40);
+    gathered = shear_trace(p, box, Barostat::none, 1);
+  }
   expect_same_bits(scattered, gathered);
   expect_same_bits(scattered2, gathered);
 }
