@@ -88,6 +88,11 @@ double AgingPropagator::lambda(double s) const {
   return 2.0 * aging_.value(s) + k0_;
 }
 
+double AgingPropagator::lambda_rate(double s) const {
+  if (aging_.frozen) return 0.0;
+  return 2.0 * aging_.derivative(s);
+}
+
 double AgingPropagator::h(double s) const {
   const double I = aging_.frozen ? aging_.value(0.0) * s : aging_.integral(s);
   return std::exp(-(2.0 * I + k0_ * s));
@@ -271,24 +276,82 @@ double brent(double (*f)(double, void*), RootCtx& ctx, double lo, double hi) {
   return r;
 }
 
-// In [lo, hi] with y(lo) inside, y(hi) outside: the first crossing, after sub-sampling.
-template <class YFun>
-double first_crossing(YFun&& yfun, double (*f)(double, void*), RootCtx& ctx, double lo, double hi,
-                      double half, int& direction) {
-  constexpr int M = 8;
-  double prev = lo;
-  for (int j = 1; j <= M; ++j) {
-    const double u = j == M ? hi : lo + (hi - lo) * j / M;
-    const double yu = yfun(u);
-    if (yu >= half || yu <= -half) {
-      direction = yu >= half ? +1 : -1;
-      ctx.target = direction * half;
-      return brent(f, ctx, prev, u);
-    }
-    prev = u;
+// Root of a closed-form f on [lo, hi] with f(lo), f(hi) of opposite signs (or zero), GSL Brent.
+template <class F>
+double brent_fn(const F& f, double lo, double hi, double flo, double fhi, double rtol = 1e-13) {
+  if (flo == 0.0) return lo;
+  if (fhi == 0.0) return hi;
+  gsl_function G{[](double x, void* p) { return (*static_cast<const F*>(p))(x); }, const_cast<F*>(&f)};
+  gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  gsl_root_fsolver_set(s, &G, lo, hi);
+  double r = 0.5 * (lo + hi);
+  for (int it = 0; it < 200; ++it) {
+    gsl_root_fsolver_iterate(s);
+    r = gsl_root_fsolver_root(s);
+    if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 1e-300, rtol) ==
+        GSL_SUCCESS)
+      break;
   }
-  direction = 0;
-  return hi;
+  gsl_root_fsolver_free(s);
+  return r;
+}
+
+// The edge test of one side d = +1 (right edge y = half) or -1 (left edge y = -half):
+//   phi_d(s) = d k0 z(s) - half lambda(s) >= 0   <=>   d y*(s) >= half,   y* = k0 z / lambda,
+// y* the force-balance point (dy/ds = lambda (y* - y)). The mass can reach the edge on side d
+// only where phi_d >= 0 (there it moves toward that edge), and on an interval where phi_d >= 0
+// d y rises monotonically while inside. phi_d'' = -2 half G'' >= 0: phi_d is convex, because
+// every law of aging/ is concave (G'' <= 0; tested in tests/pt_model), so {phi_d >= 0} is at most
+// two intervals of any window, found from the ends, the minimum and the roots.
+struct EdgeFn {
+  const AgingPropagator* p;
+  double k0, z0, rate, half;
+  int d;
+  double f(double s) const { return d * k0 * (z0 + rate * s) - half * p->lambda(s); }
+  double df(double s) const { return d * k0 * rate - half * p->lambda_rate(s); }
+};
+
+struct Interval {
+  double a, b;
+  int d;
+};
+
+// At most two intervals per side.
+struct Intervals {
+  std::array<Interval, 4> v;
+  std::size_t n = 0;
+  void push_back(const Interval& i) { v[n++] = i; }
+  Interval* begin() { return v.data(); }
+  Interval* end() { return v.data() + n; }
+};
+
+// Appends {s in [lo, hi] : phi(s) >= 0} (phi convex) to `out`, as at most two intervals.
+void nonneg_set(const EdgeFn& e, double lo, double hi, Intervals& out) {
+  const double flo = e.f(lo), fhi = e.f(hi);
+  auto f = [&](double s) { return e.f(s); };
+  if (flo < 0.0 && fhi < 0.0) return;  // convex: phi <= max(phi(lo), phi(hi)) < 0
+  if (flo >= 0.0 && fhi < 0.0) {
+    out.push_back({lo, brent_fn(f, lo, hi, flo, fhi), e.d});
+    return;
+  }
+  if (flo < 0.0 && fhi >= 0.0) {
+    out.push_back({brent_fn(f, lo, hi, flo, fhi), hi, e.d});
+    return;
+  }
+  // both ends >= 0: phi dips below 0 in between only if its minimum is interior and negative
+  const double dlo = e.df(lo), dhi = e.df(hi);
+  if (dlo >= 0.0 || dhi <= 0.0) {
+    out.push_back({lo, hi, e.d});
+    return;
+  }
+  const double sm = brent_fn([&](double s) { return e.df(s); }, lo, hi, dlo, dhi);
+  const double fm = e.f(sm);
+  if (fm >= 0.0) {
+    out.push_back({lo, hi, e.d});
+    return;
+  }
+  out.push_back({lo, brent_fn(f, lo, sm, flo, fm), e.d});
+  out.push_back({brent_fn(f, sm, hi, fm, fhi), hi, e.d});
 }
 
 }  // namespace
@@ -299,38 +362,54 @@ WellExit ExactWell::solve(const WellEntry& e, double s_limit) {
   WellExit out;
   const double s_sat = p_.saturation_age();
   // ---- phase 1: the tabulated aging interval [0, s_sat) ----
+  // The exit is the first age at which y reaches +-half. A scan of y at the table's piece ends
+  // misses an exit whose excursion beyond the edge ends inside one piece (a grazing exit: the
+  // mass reaches the edge while the well deepens and y* falls back inside). Instead, in each
+  // window of the table, the candidate intervals {d y* >= half} (EdgeFn) are found from the
+  // closed-form G; on each, in age order, d y is monotone while inside, so the mass crosses in
+  // it iff d y >= half at its end, and then at the one root in it.
   if (s_sat > 0.0) {
     RootCtx ctx{&p_, nullptr, 0, e.y0, a, b, 0.0};
-    std::size_t i = 0;
-    double s_lo = 0.0;
+    auto y_of = [&](double s) {
+      ctx.piece = p_.find_piece(s);
+      ctx.target = 0.0;
+      return table_y(s, &ctx);
+    };
+    const EdgeFn right{&p_, k0, e.z0, e.rate, e.half, +1}, left{&p_, k0, e.z0, e.rate, e.half, -1};
+    double lo = 0.0;
     for (;;) {
-      if (i >= p_.pieces()) {
-        if (p_.covered() >= s_sat) break;
-        p_.ensure(p_.covered() + 64.0);
-      }
-      const double s_hi = std::min(p_.piece_end(i), s_limit);
-      double yh;
-      if (s_hi == p_.piece_end(i)) {
-        const auto& v = p_.end_values(i);
-        yh = e.y0 * v.h + a * v.p0 + b * v.p1;
-      } else {
-        ctx.piece = i;
-        ctx.target = 0.0;
-        yh = table_y(s_hi, &ctx);
-      }
-      const bool out_now = yh >= e.half || yh <= -e.half;
-      if (out_now || s_hi >= s_limit) {
-        ctx.piece = i;
-        ctx.target = 0.0;
-        int dir = 0;
-        double s = s_hi;
-        if (out_now) {
-          auto yf = [&](double u) {
-            ctx.target = 0.0;
-            return table_y(u, &ctx);
-          };
-          s = first_crossing(yf, table_y, ctx, s_lo, s_hi, e.half, dir);
+      if (!std::isfinite(s_sat) && p_.covered() <= std::min(lo, s_limit)) p_.ensure(lo + 64.0);
+      const double hi = std::min({s_limit, s_sat, p_.covered()});
+      Intervals cand;
+      nonneg_set(right, lo, hi, cand);
+      nonneg_set(left, lo, hi, cand);
+      for (std::size_t k = 1; k < cand.n; ++k)  // by start age (insertion sort of <= 4)
+        for (std::size_t j = k; j > 0 && cand.v[j].a < cand.v[j - 1].a; --j) std::swap(cand.v[j], cand.v[j - 1]);
+      int dir = 0;
+      double s = hi;
+      for (const auto& J : cand) {
+        if (J.d * y_of(J.b) < e.half) continue;
+        // the crossing lies in [J.a, J.b]: find its piece from the stored piece ends, then Brent
+        dir = J.d;
+        ctx.target = dir * e.half;
+        std::size_t i = p_.find_piece(J.a);
+        double w = J.b;
+        for (; i < p_.pieces() && p_.piece_end(i) < J.b; ++i) {
+          const auto& v = p_.end_values(i);
+          if (dir * (e.y0 * v.h + a * v.p0 + b * v.p1) >= e.half) {
+            w = p_.piece_end(i);
+            break;
+          }
         }
+        if (i >= p_.pieces()) i = p_.pieces() - 1;
+        const double u = std::max(J.a, p_.piece_start(i));
+        ctx.piece = i;
+        const double fu = table_y(u, &ctx);
+        s = dir * fu >= 0.0 ? u : brent(table_y, ctx, u, w);
+        break;
+      }
+      if (dir != 0 || hi >= s_limit) {
+        const std::size_t i = p_.find_piece(s);
         const auto v = p_.eval(i, s);
         const double y = e.y0 * v.h + a * v.p0 + b * v.p1;
         using Q = AgingPropagator;
@@ -347,9 +426,8 @@ WellExit ExactWell::solve(const WellEntry& e, double s_limit) {
                          (e.z0 * e.z0 * s + e.z0 * g * s * s + g * g * s * s * s / 3.0 - 2.0 * (e.z0 * Iy + g * Iuy) + Iyy);
         return out;
       }
-      s_lo = s_hi;
-      ++i;
-      if (i >= p_.pieces() && p_.covered() >= s_sat) break;
+      if (hi >= s_sat) break;
+      lo = hi;
     }
   }
   // ---- phase 2: constant G from s0 = s_sat (or 0) on, closed form ----

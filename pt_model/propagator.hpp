@@ -14,8 +14,13 @@
 // Beyond the saturation age s_sat (G constant to rounding: exp_saturation, none, frozen) the
 // solution is the closed form with lambda = 2 G_inf + k0:
 //   y(s) = A + B s + D exp(-lambda s),  B = k0 gdot / lambda,  A = (k0 z0 - B) / lambda.
-// ExactWell finds the first exit (y = +-Delta/2) by scanning the pieces and a GSL Brent
-// bracketing root finder, and returns int sigma ds and int sigma^2 ds over the dwell.
+// ExactWell finds the first exit (y = +-Delta/2) and returns int sigma ds and int sigma^2 ds over
+// the dwell. The mass can reach the edge on side d only where d y*(s) >= Delta/2, y* = k0 z / lambda
+// the force-balance point; these candidate intervals come from the closed-form G (the laws are
+// concave, so each side has at most two per window), d y rises monotonically on each while
+// inside, and the first one whose end lies beyond the edge holds the exit, found by GSL Brent in
+// its table piece. (A scan of y at the piece ends alone misses grazing exits, where y passes the
+// edge and comes back inside one piece.)
 #pragma once
 
 #include <array>
@@ -50,6 +55,8 @@ class AgingPropagator {
   //! lambda(s) = 2 G(s) + k0 and H(s) = exp(-2 I(s) - k0 s), closed form.
   double lambda(double s) const;
   double h(double s) const;
+  //! dlambda/ds = 2 G'(s) (0 when aging is frozen).
+  double lambda_rate(double s) const;
 
   //! Extends the table to cover [0, min(s, s_sat)]. Not thread-safe: copy a shared table first.
   void ensure(double s);
