@@ -60,7 +60,14 @@ struct Logarithmic {
   //! error grows for s << tau0 (cancellation), the absolute one does not. Tested to 1e-14
   //! absolute for s in [0, 1e8] (tests/aging). The MD force pass evaluates this same form with
   //! md::fast_log (md/fast_log.hpp: plain arithmetic, so the loop over contacts vectorises).
-  double value_fast(double s, double log_tau0) const { return g0 + (std::log(tau0 + s) - log_tau0); }
+  double value_fast(double s, double log_tau0) const {
+    return value_fast_with(s, log_tau0, [](double v) { return std::log(v); });
+  }
+  //! value_fast with another logarithm (the MD kernel's vectorisable md::fast_log).
+  template <class Log>
+  double value_fast_with(double s, double log_tau0, Log log) const {
+    return g0 + (log(tau0 + s) - log_tau0);
+  }
   double value_fast(double s) const { return value_fast(s, std::log(tau0)); }
 };
 

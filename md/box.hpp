@@ -23,29 +23,29 @@ struct LeesEdwardsBox {
   //! Velocity jump across the boundary, gdot L_y(t).
   double velocity_jump() const { return rate * ly; }
   //! Imposed flow u_x(y) = gdot (y - L_y/2).
-  double flow(double y) const { return rate * (y - 0.5 * ly); }
+  double flow(double y) const { return flow_at(rate, y, 0.5 * ly); }
+  //! The same with gdot and L_y/2 given (hoisted by the engine's loops).
+  static double flow_at(double rate, double y, double half_ly) { return rate * (y - half_ly); }
 
   //! Minimum image of the displacement (dx, dy) = r_j - r_i, in place. Returns the image index
   //! s in {-1, 0, 1}: the image used is r_j + s (delta, L_y); its x velocity is v_j + s gdot L_y.
   int minimum_image(double& dx, double& dy) const {
-    int s = 0;
-    if (dy > 0.5 * ly) {
-      dy -= ly;
-      dx -= offset;
-      s = -1;
-    } else if (dy < -0.5 * ly) {
-      dy += ly;
-      dx += offset;
-      s = 1;
+    return static_cast<int>(minimum_image_of(dx, dy, lx, ly, 0.5 * lx, 0.5 * ly, offset));
+  }
+  //! The same for a cell given by its sides, half sides and offset (the form the pair kernel
+  //! calls with them hoisted): the y image first (|dy| <= L_y/2), then two folds of x into
+  //! [-L_x/2, L_x/2]. Written with 0/1 factors instead of branches, so that a loop that inlines
+  //! it vectorises; x - 0 L == x exactly, so it equals the branching form. Returns s as a double.
+  static double minimum_image_of(double& dx, double& dy, double lx, double ly, double hlx, double hly,
+                                 double offset) {
+    const double up = dy > hly ? 1.0 : 0.0, dn = dy < -hly ? 1.0 : 0.0;
+    dy = dy - up * ly + dn * ly;
+    dx = dx - up * offset + dn * offset;
+    for (int k = 0; k < 2; ++k) {  // dx is within (-2 lx, 2 lx) here
+      const double hi = dx > hlx ? 1.0 : 0.0, lo = dx < -hlx ? 1.0 : 0.0;
+      dx = dx - hi * lx + lo * lx;
     }
-    // dx is within (-2 lx, 2 lx) here; two folds bring it into [-lx/2, lx/2].
-    for (int k = 0; k < 2; ++k) {
-      if (dx > 0.5 * lx)
-        dx -= lx;
-      else if (dx < -0.5 * lx)
-        dx += lx;
-    }
-    return s;
+    return dn - up;
   }
 
   //! The displacement r_j - r_i and relative velocity v_j - v_i of the nearest image of j,

@@ -25,8 +25,12 @@ struct SoftDiskElastic {
   static PairTerm evaluate(double d, double s) {
     if (d >= s) return {};
     const double h = d - s;
-    return {h * h, 2.0 * h};
+    return {h * h, derivative(d, s)};
   }
+  //! V'(d) = 2 (d - S) for d < S.
+  static double derivative(double d, double s) { return 2.0 * (d - s); }
+  //! V'(d)/d for d < S (the pair kernel multiplies the separation vector by it).
+  static double radial_factor(double d, double s) { return derivative(d, s) / d; }
 };
 
 //! The aging well V_ag(d) (not yet multiplied by G): a cubic blend of depth V0 between
@@ -41,7 +45,15 @@ struct AgingWell {
     const double w = (1.0 - alpha) * s;
     const double u = ((1.0 + alpha) * s - 2.0 * d) / w;
     // V = -V0 (1/2 + 3u/4 - u^3/4); dV/dd = -V0 (3/4)(1 - u^2) du/dd, du/dd = -2/w.
-    return {-v0 * (0.5 + 0.75 * u - 0.25 * u * u * u), 1.5 * v0 * (1.0 - u * u) / w};
+    return {-v0 * (0.5 + 0.75 * u - 0.25 * u * u * u), radial_factor(d, s) * d};
+  }
+  //! V_ag'(d)/d = 1.5 V0 (1 - u^2) / (w d) inside the blend, alpha S < d < S, w = (1 - alpha) S
+  //! (the pair kernel multiplies the separation vector by G times this; outside the blend the
+  //! caller takes 0).
+  double radial_factor(double d, double s) const {
+    const double w = (1.0 - alpha) * s;
+    const double u = ((1.0 + alpha) * s - 2.0 * d) / w;
+    return 1.5 * v0 * (1.0 - u * u) / (w * d);
   }
   //! Largest curvature |V_ag''| = 6 V0 / ((1 - alpha) S)^2, reached at the ends of the blend.
   double max_curvature(double s) const {

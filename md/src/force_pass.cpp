@@ -136,7 +136,7 @@ void Engine::run_forces(ForcePass& f, Team& team) {
         vx[i] += half * fx[i];
         vy[i] += half * fy[i];
       }
-      const double cx = vx[i] - rate * (y[i] - hly), cy = vy[i];
+      const double cx = vx[i] - LeesEdwardsBox::flow_at(rate, y[i], hly), cy = vy[i];
       kxx += cx * cx;
       kxy += cx * cy;
       kyy += cy * cy;

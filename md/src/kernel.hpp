@@ -11,6 +11,7 @@
 
 #include "aging/aging.hpp"
 #include "md/box.hpp"
+#include "md/evaluators.hpp"
 
 namespace md {
 
@@ -83,12 +84,15 @@ struct EntryBuffer {
 };
 
 
+// What the pair kernel reads of the cell and the model, hoisted out of its loop.
 struct Geometry {
-  double lx, ly, hlx, hly, off, jump, c;
-  double alpha, blend;  // aging blend: pb = blend (1 - u^2) / (w d) inside alpha S < d < S, blend = 1.5 V0
-  double lim2;          // (md.min_distance_ratio)^2
-  double g0;            // kG 1: the constant G; kG 3: g0 of the logarithmic law
-  double tau0, log_tau0;  // kG 3: G = g0 + (log(tau0 + age) - log_tau0), log by md::fast_log
+  double lx, ly, hlx, hly, off, jump;  // the cell: sides, half sides, offset, velocity jump
+  double c;                            // the dashpot's C
+  AgingWell well;                      // V0 and alpha of the aging well
+  double lim2;                         // (md.min_distance_ratio)^2
+  double g_const;                      // AgingTerm::constant: G
+  aging::Logarithmic log_law;          // AgingTerm::logarithmic: the law ...
+  double log_tau0;                     // ... and md::fast_log(tau0), so that G(0) = g0 exactly
 };
 
 #if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GNUC__) && !defined(__clang__)

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "md/evaluators.hpp"
 #include "md/fast_log.hpp"
 #include "md/src/internal.hpp"
 #include "md/src/kernel.hpp"
@@ -29,34 +30,24 @@ inline __attribute__((always_inline)) void entry_math_body(
     const double* __restrict vy, const double* __restrict r, EntryBuffer& __restrict B,
     double* __restrict pfx, double* __restrict pfy, double* __restrict formed, double clock,
     double* __restrict sums) {
-  const double one_m_alpha = 1.0 - g.alpha, one_p_alpha = 1.0 + g.alpha;
   const double lim2 = g.lim2;
+  const AgingWell well = g.well;
   for (int q = 0; q < m; ++q) {
     const std::int32_t i = own[q], j = nbr[q];
     double dx = x[j] - x[i], dy = y[j] - y[i];
-    // image selection as 0/1 factors (x - 0*L == x exactly, so this equals the branchy form)
-    const double up = dy > g.hly ? 1.0 : 0.0, dn = dy < -g.hly ? 1.0 : 0.0;
-    dy = dy - up * g.ly + dn * g.ly;
-    dx = dx - up * g.off + dn * g.off;
-    const double jv = (dn - up) * g.jump;
-    for (int f = 0; f < 2; ++f) {
-      const double hi = dx > g.hlx ? 1.0 : 0.0, lo = dx < -g.hlx ? 1.0 : 0.0;
-      dx = dx - hi * g.lx + lo * g.lx;
-    }
+    const double jv = LeesEdwardsBox::minimum_image_of(dx, dy, g.lx, g.ly, g.hlx, g.hly, g.off) * g.jump;
     const double r2 = dx * dx + dy * dy;
     const double sij = r[i] + r[j];
     const double touch = r2 < sij * sij ? 1.0 : 0.0;
     const double d = std::sqrt(r2);
-    const double fr = touch * (2.0 * (d - sij) / d);  // SoftDiskElastic: V'(d)/d
-    const double cm = touch * g.c;                    // ContactDashpot
-    const double fxd = cm * (vx[j] + jv - vx[i]), fyd = cm * (vy[j] - vy[i]);
-    // AgingWell blend zone factor (to be multiplied by G): V_ag'(d)/d
+    const double fr = touch * SoftDiskElastic::radial_factor(d, sij);  // V_el'(d)/d
+    double fxd, fyd;
+    ContactDashpot{touch * g.c}.evaluate(vx[j] + jv - vx[i], vy[j] - vy[i], fxd, fyd);
+    // the aging well's V_ag'(d)/d in its blend zone (to be multiplied by G), 0 elsewhere
     double pb = 0.0;
     if constexpr (kG != 0) {
-      const double w = one_m_alpha * sij;
-      const double u = (one_p_alpha * sij - 2.0 * d) / w;
-      const double inblend = (d > g.alpha * sij ? 1.0 : 0.0) * touch;
-      pb = inblend * (g.blend * (1.0 - u * u) / (w * d));
+      const double inblend = (d > well.alpha * sij ? 1.0 : 0.0) * touch;
+      pb = inblend * well.radial_factor(d, sij);
     }
     // contact clock: started when the contact forms, reset (kOpen) when it opens
     const double f0 = formed[q];
@@ -66,7 +57,7 @@ inline __attribute__((always_inline)) void entry_math_body(
     double px = fxc + fxd, py = fyc + fyd;
     double fxa = 0.0, fya = 0.0;  // the aging attraction G V_ag'(d)/d (dx, dy)
     if constexpr (kG == 1) {
-      const double fa = g.g0 * pb;
+      const double fa = g.g_const * pb;
       fxa = fa * dx, fya = fa * dy;
       px += fxa, py += fya;
     } else if constexpr (kG >= 2) {
@@ -140,8 +131,9 @@ MD_CLONES int log_zone(int m, const Geometry& g, EntryBuffer& __restrict B) {
     k += B.pb[q] > 0.0 ? 1 : 0;  // pb >= 0; one comparison, no NaN test
   }
   for (int j = 0; j < k; ++j) B.gv[j] = B.age[B.zone[j]];  // gathered first: the log loop then
-  const double g0 = g.g0, tau0 = g.tau0, lt0 = g.log_tau0;  // reads contiguous data and vectorises
-  for (int j = 0; j < k; ++j) B.gv[j] = g0 + (fast_log(tau0 + B.gv[j]) - lt0);
+  const aging::Logarithmic law = g.log_law;  // reads contiguous data and vectorises
+  const double lt0 = g.log_tau0;
+  for (int j = 0; j < k; ++j) B.gv[j] = law.value_fast_with(B.gv[j], lt0, fast_log);
   return k;
 }
 #undef MD_ENTRY_MATH
@@ -166,8 +158,8 @@ const bool g_log_zone_v4 = __builtin_cpu_supports("x86-64-v4");
 template <int kAging, bool kStress, bool kScatter>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
 __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
   const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
-                     a.box.velocity_jump(), a.c, a.alpha, 1.5 * a.v0, a.lim2,
-                     kAging == 1 ? a.g_const : a.log_law.g0, a.log_law.tau0, a.log_tau0};
+                     a.box.velocity_jump(), a.c, AgingWell{a.v0, a.alpha}, a.lim2, a.g_const,
+                     a.log_law, a.log_tau0};
   const double hly = geo.hly, rate = a.box.rate;
   const double clock = a.clock;
   const std::int32_t* __restrict start = a.start;
@@ -232,7 +224,7 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
         }
       }
       if (a.drag > 0.0) {
-        fxi -= a.drag * (a.vx[p] - rate * (a.y[p] - hly));
+        fxi -= a.drag * (a.vx[p] - LeesEdwardsBox::flow_at(rate, a.y[p], hly));
         fyi -= a.drag * a.vy[p];
       }
       a.fx[p] = fxi;

@@ -33,8 +33,9 @@ __attribute__((target("arch=x86-64-v4"))) int log_zone_v4(int m, const Geometry&
     B.zone[k] = q, B.gv[k] = B.age[q];
     k += B.pb[q] > 0.0 ? 1 : 0;
   }
-  const double g0 = g.g0, tau0 = g.tau0, lt0 = g.log_tau0;
-  for (int j = 0; j < k; ++j) B.gv[j] = g0 + (fast_log(tau0 + B.gv[j]) - lt0);
+  const aging::Logarithmic law = g.log_law;  // the same source as log_zone's, so the same bits
+  const double lt0 = g.log_tau0;
+  for (int j = 0; j < k; ++j) B.gv[j] = law.value_fast_with(B.gv[j], lt0, fast_log);
   return k;
 }
 #endif
