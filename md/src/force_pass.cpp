@@ -16,11 +16,14 @@ void Engine::begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance
   f.n = p_.size();
   f.nb = (f.n + kBlock - 1) / kBlock;
   f.sums.assign(f.nb, BlockSums{});
-  f.a = ForceArgs{p_.x.data(),  p_.y.data(),      p_.vx.data(), p_.vy.data(), p_.radius.data(),
-              p_.fx.data(), p_.fy.data(),     nbr_start_.data(), nbr_.data(), formed_.data(),
-              pfx_.data(),  pfy_.data(),      accx_.data(), accy_.data(), nullptr, box_,         params_.damping,  params_.drag, params_.v0,   params_.alpha,
-              aging_clock_, &aging_,          0.0,          aging::Logarithmic{},         0.0,
-              params_.min_distance_ratio * params_.min_distance_ratio};
+  f.a = ForceArgs{.x = p_.x.data(), .y = p_.y.data(), .vx = p_.vx.data(), .vy = p_.vy.data(),
+                  .r = p_.radius.data(), .fx = p_.fx.data(), .fy = p_.fy.data(),
+                  .start = nbr_start_.data(), .nbr = nbr_.data(), .formed = formed_.data(),
+                  .pfx = pfx_.data(), .pfy = pfy_.data(), .accx = accx_.data(), .accy = accy_.data(),
+                  .scatter = nullptr, .box = box_, .c = params_.damping, .drag = params_.drag,
+                  .v0 = params_.v0, .alpha = params_.alpha, .clock = aging_clock_, .aging = &aging_,
+                  .g_const = 0.0, .log_law = aging::Logarithmic{}, .log_tau0 = 0.0,
+                  .lim2 = params_.min_distance_ratio * params_.min_distance_ratio};
   f.term = AgingTerm::law;
   if (params_.v0 == 0.0) {
     f.term = AgingTerm::none;

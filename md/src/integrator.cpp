@@ -5,6 +5,7 @@
 #include <exception>
 #include <limits>
 
+#include "md/src/barostat.hpp"
 #include "md/src/force_pass.hpp"
 #include "md/src/internal.hpp"
 #include "md/src/kernel.hpp"
@@ -37,20 +38,15 @@ void Engine::step_begin(StepWork& w, bool need_stress) {
   const double dt = params_.dt, half = 0.5 * dt;
   w.stress = need_stress || params_.barostat != Barostat::none;
 
-  double sx = 1.0, sy = 1.0;
+  if (params_.barostat != Barostat::none && stress_step_ != step_)
+    throw core::Error("md: the barostat needs the stress of step " + std::to_string(step_) +
+                      ", which was stepped without it (Engine::step(false) while the barostat was off)");
+  const BarostatStep scale = barostat_step(params_, obs_, dt);
+  const double sx = scale.sx, sy = scale.sy;
   if (params_.barostat != Barostat::none) {
-    if (stress_step_ != step_)
-      throw core::Error("md: the barostat needs the stress of step " + std::to_string(step_) +
-                        ", which was stepped without it (Engine::step(false) while the barostat was off)");
-    const double p = params_.barostat == Barostat::normal ? obs_.p_yy()
-                                                          : 0.5 * (obs_.p_xx() + obs_.p_yy());
-    double rate_ln = (p - params_.pressure) / (params_.barostat_modulus * params_.barostat_tau);
-    rate_ln = std::clamp(rate_ln * dt, -1e-3, 1e-3);
-    sy = std::exp(rate_ln);
-    if (params_.barostat == Barostat::isotropic) sx = sy;
     box_.ly *= sy;
     box_.lx *= sx;
-    log_scale_since_build_ += std::abs(rate_ln) * (params_.barostat == Barostat::isotropic ? 2.0 : 1.0);
+    log_scale_since_build_ += scale.log_scale;
   }
   box_.advance_offset(dt);
   const double rdt = box_.rate * dt;

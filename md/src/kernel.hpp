@@ -70,13 +70,21 @@ struct ForceArgs {
 // state): the aging attraction of the other laws in its blend zone (the logarithmic law through
 // log_zone's vectorised G), and the per-particle sums.
 inline constexpr int kBuf = 512;
+//! The per-entry terms the kernel sums over a batch (EntryBuffer::t, the kernel's sums).
+enum Slot : int {
+  kIntXX, kIntXY, kIntYY,              //!< interaction stress f_a d_b (xy = yx: central)
+  kDissXX, kDissXY, kDissYX, kDissYY,  //!< dissipative stress
+  kNotTooClose,                        //!< 0 for a contact below md.min_distance_ratio, else 1 (a minimum)
+  kTouch,                              //!< 1 for a contact (their count)
+  kSlots
+};
 inline constexpr int kLanes = 4;  // explicit partial sums: the order is fixed by the source, not the ISA
 
 struct EntryBuffer {
   alignas(64) double dx[kBuf], dy[kBuf], pb[kBuf];
   alignas(64) double age[kBuf], gv[kBuf];  // the logarithmic law: ages, then G of the blend zone
   alignas(64) std::int32_t zone[kBuf];     // entries in the blend zone (pb != 0), in order
-  alignas(64) double t[9][kBuf];  // stress terms per entry: int xx, xy, yy; diss xx, xy, yx, yy;
+  alignas(64) double t[kSlots][kBuf];  // stress terms per entry: int xx, xy, yy; diss xx, xy, yx, yy;
                                   // 0 for a contact below md.min_distance_ratio (1 otherwise),
                                   // for the overlap check; 1 for a contact (their count)
   alignas(64) std::int32_t own[kBuf];

@@ -207,9 +207,13 @@ void Engine::build_reverse() {
   accy_.assign(n, 0.0);
 }
 
+// The list is rebuilt a little before the skin is used up (2 % of it): the displacement bound is
+// evaluated after the step's drift, so the pair that would next enter the cutoff is still found.
+constexpr double kRebuildMargin = 0.98;
+
 bool Engine::needs_rebuild(double max_disp2) const {
   const double affine = (std::abs(strain_since_build_) + log_scale_since_build_) * list_cutoff_max_;
-  return 2.0 * std::sqrt(max_disp2) + affine >= 0.98 * params_.skin;
+  return 2.0 * std::sqrt(max_disp2) + affine >= kRebuildMargin * params_.skin;
 }
 
 

@@ -66,21 +66,21 @@ inline __attribute__((always_inline)) void entry_math_body(
     }
     pfx[q] = px;
     pfy[q] = py;
-    B.t[8][q] = touch;
+    B.t[kTouch][q] = touch;
     if constexpr (kStress) {
-      B.t[0][q] = fxc * dx + fxa * dx, B.t[1][q] = fxc * dy + fxa * dy, B.t[2][q] = fyc * dy + fya * dy;
-      B.t[3][q] = fxd * dx, B.t[4][q] = fxd * dy, B.t[5][q] = fyd * dx, B.t[6][q] = fyd * dy;
+      B.t[kIntXX][q] = fxc * dx + fxa * dx, B.t[kIntXY][q] = fxc * dy + fxa * dy, B.t[kIntYY][q] = fyc * dy + fya * dy;
+      B.t[kDissXX][q] = fxd * dx, B.t[kDissXY][q] = fxd * dy, B.t[kDissYX][q] = fyd * dx, B.t[kDissYY][q] = fyd * dy;
     }
-    B.t[7][q] = r2 < lim2 * (sij * sij) ? 0.0 : 1.0;  // lim < 1: only contacts can be flagged
+    B.t[kNotTooClose][q] = r2 < lim2 * (sij * sij) ? 0.0 : 1.0;  // lim < 1: only contacts can be flagged
   }
   double mn[kLanes] = {1.0, 1.0, 1.0, 1.0};
   {
     int q = 0;
     for (; q + kLanes <= m; q += kLanes)
-      for (int l = 0; l < kLanes; ++l) mn[l] = B.t[7][q + l] < mn[l] ? B.t[7][q + l] : mn[l];
-    for (; q < m; ++q) mn[0] = B.t[7][q] < mn[0] ? B.t[7][q] : mn[0];
+      for (int l = 0; l < kLanes; ++l) mn[l] = B.t[kNotTooClose][q + l] < mn[l] ? B.t[kNotTooClose][q + l] : mn[l];
+    for (; q < m; ++q) mn[0] = B.t[kNotTooClose][q] < mn[0] ? B.t[kNotTooClose][q] : mn[0];
   }
-  for (int l = 0; l < kLanes; ++l) sums[7] = mn[l] < sums[7] ? mn[l] : sums[7];
+  for (int l = 0; l < kLanes; ++l) sums[kNotTooClose] = mn[l] < sums[kNotTooClose] ? mn[l] : sums[kNotTooClose];
   // stress sums in kLanes explicit partial sums (same order whatever the vector width)
   auto lane_sum = [&](int c) {
     double acc[kLanes] = {0.0, 0.0, 0.0, 0.0};
@@ -91,8 +91,8 @@ inline __attribute__((always_inline)) void entry_math_body(
     sums[c] += (acc[0] + acc[1]) + (acc[2] + acc[3]);
   };
   if constexpr (kStress)
-    for (int c : {0, 1, 2, 3, 4, 5, 6}) lane_sum(c);
-  lane_sum(8);
+    for (int c : {kIntXX, kIntXY, kIntYY, kDissXX, kDissXY, kDissYX, kDissYY}) lane_sum(c);
+  lane_sum(kTouch);
 }
 
 #if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && defined(__GNUC__) && !defined(__clang__)
@@ -157,16 +157,18 @@ const bool g_log_zone_v4 = __builtin_cpu_supports("x86-64-v4");
 // kScatter false (a pass without scatter blocks): the kernel writes the pair forces per entry.
 template <int kAging, bool kStress, bool kScatter>  // kAging 0: no attraction, 1: constant G, 2: G from the law, 3: logarithmic law
 __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, std::size_t i1, BlockSums& s, EntryBuffer& B) {
-  const Geometry geo{a.box.lx, a.box.ly, 0.5 * a.box.lx, 0.5 * a.box.ly, a.box.offset,
-                     a.box.velocity_jump(), a.c, AgingWell{a.v0, a.alpha}, a.lim2, a.g_const,
-                     a.log_law, a.log_tau0};
+  const Geometry geo{.lx = a.box.lx, .ly = a.box.ly, .hlx = 0.5 * a.box.lx, .hly = 0.5 * a.box.ly,
+                     .off = a.box.offset, .jump = a.box.velocity_jump(), .c = a.c,
+                     .well = AgingWell{a.v0, a.alpha}, .lim2 = a.lim2, .g_const = a.g_const,
+                     .log_law = a.log_law, .log_tau0 = a.log_tau0};
   const double hly = geo.hly, rate = a.box.rate;
   const double clock = a.clock;
   const std::int32_t* __restrict start = a.start;
   double* __restrict formed = a.formed;
   double* __restrict pfx = a.pfx;
   double* __restrict pfy = a.pfy;
-  double sums[9] = {0, 0, 0, 0, 0, 0, 0, 1.0, 0};
+  double sums[kSlots] = {};
+  sums[kNotTooClose] = 1.0;
   double ag[3] = {0, 0, 0};  // aging's share of the interaction stress: xx, xy, yy
   std::size_t i = i0;
   while (i < i1) {
@@ -231,10 +233,11 @@ __attribute__((noinline)) void force_range(const ForceArgs& a, std::size_t i0, s
       a.fy[p] = fyi;
     }
   }
-  s.ixx += sums[0] + ag[0], s.ixy += sums[1] + ag[1], s.iyx += sums[1] + ag[1], s.iyy += sums[2] + ag[2];
-  s.dxx += sums[3], s.dxy += sums[4], s.dyx += sums[5], s.dyy += sums[6];
-  s.contacts += static_cast<std::int64_t>(sums[8]);
-  s.min_ratio2 = sums[7];
+  s.ixx += sums[kIntXX] + ag[0], s.ixy += sums[kIntXY] + ag[1], s.iyx += sums[kIntXY] + ag[1];
+  s.iyy += sums[kIntYY] + ag[2];
+  s.dxx += sums[kDissXX], s.dxy += sums[kDissXY], s.dyx += sums[kDissYX], s.dyy += sums[kDissYY];
+  s.contacts += static_cast<std::int64_t>(sums[kTouch]);
+  s.min_ratio2 = sums[kNotTooClose];
 }
 
 

@@ -85,6 +85,10 @@ std::int64_t target_steps(const ShearSpec& spec, double dt, double rate) {
   return std::llround(spec.strain / (rate * dt));
 }
 
+// The most particle-steps one Engine::run of run_shear does between two looks at the stop flag
+// (a tenth of a second or so: Ctrl-C is answered at once).
+constexpr std::int64_t kParticleStepsPerChunk = 4'000'000;
+
 ShearEnd run_shear(Engine& e, const ShearSpec& spec, ShearObserver& obs) {
   const std::int64_t last = target_steps(spec, e.params().dt, e.box().rate);
   std::string good, scratch;
@@ -105,7 +109,7 @@ ShearEnd run_shear(Engine& e, const ShearSpec& spec, ShearObserver& obs) {
     const std::int64_t now = e.step_count();
     auto until = [&](std::int64_t every) { return every > 0 ? every - now % every : last - now; };
     const auto n = static_cast<std::int64_t>(e.particles().size());
-    const std::int64_t cap = std::max<std::int64_t>(1, 4'000'000 / std::max<std::int64_t>(1, n));
+    const std::int64_t cap = std::max<std::int64_t>(1, kParticleStepsPerChunk / std::max<std::int64_t>(1, n));
     const std::int64_t chunk =
         std::min({last - now, until(spec.sample_every), until(spec.snapshot_every),
                   until(spec.good_state_every), until(spec.checkpoint_every), cap});

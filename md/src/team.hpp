@@ -25,6 +25,9 @@ namespace detail {
 //   mark_done(t, p) / wait_done_below(t, p): thread t has finished its pair pass of pass p / wait
 //   until every thread below t has (the gather's dependence, see run_forces).
 struct Team {
+  // pauses a waiting thread spins before it sleeps in a futex (about 5 ms here, libgomp's
+  // default spin; see above)
+  static constexpr unsigned kSpinPauses = 1u << 18;
   struct alignas(64) Word {
     std::atomic<unsigned> v{0};
   };
@@ -38,7 +41,7 @@ struct Team {
 
   // Returns once w != old.
   void await(std::atomic<unsigned>& w, unsigned old) {
-    for (unsigned spin = 0; spin < (1u << 18); ++spin) {
+    for (unsigned spin = 0; spin < kSpinPauses; ++spin) {
       if (w.load(std::memory_order_acquire) != old) return;
 #if defined(__x86_64__) || defined(__i386__)
       __builtin_ia32_pause();
@@ -89,7 +92,8 @@ struct Team {
 // thread's side if that lowers the larger of the two predicted times by more than 3 %. The
 // split changes which thread computes a block, never what is computed or in which order.
 struct Balance {
-  static constexpr int kPasses = 16;
+  static constexpr int kPasses = 16;      // force passes between rebalances (a step's noise averaged)
+  static constexpr double kGain = 0.97;   // a boundary moves only if it cuts the larger time by > 3 %
   struct alignas(64) Slot {
     double busy = 0.0;  // seconds of work (waits excluded) since the last rebalance
   };
@@ -112,9 +116,9 @@ struct Balance {
       const double b0 = busy[t].busy, b1 = busy[t + 1].busy;
       if (n0 < 1 || n1 < 1 || b0 <= 0.0 || b1 <= 0.0) continue;
       const double now = std::max(b0, b1), c0 = b0 / n0, c1 = b1 / n1;
-      if (b0 > b1 && n0 > 1 && std::max(c0 * (n0 - 1), c1 * (n1 + 1)) < 0.97 * now)
+      if (b0 > b1 && n0 > 1 && std::max(c0 * (n0 - 1), c1 * (n1 + 1)) < kGain * now)
         --bounds[t + 1];
-      else if (b1 > b0 && n1 > 1 && std::max(c0 * (n0 + 1), c1 * (n1 - 1)) < 0.97 * now)
+      else if (b1 > b0 && n1 > 1 && std::max(c0 * (n0 + 1), c1 * (n1 - 1)) < kGain * now)
         ++bounds[t + 1];
     }
     for (auto& b : busy) b.busy = 0.0;
