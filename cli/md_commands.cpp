@@ -21,25 +21,16 @@
 #include "md/engine.hpp"
 #include "md/io.hpp"
 #include "md/protocols.hpp"
+#include "md/shear_output.hpp"
 
 namespace fs = std::filesystem;
 
 namespace cli {
 namespace {
 
-std::string step_name(std::int64_t step) {
-  std::ostringstream s;
-  s << std::setw(9) << std::setfill('0') << step;
-  return s.str();
-}
 
 void write_text(const fs::path& path, const std::string& text) { core::write_file_atomic(path, text); }
 
-std::string xyz_text(const md::Engine& e) {
-  std::ostringstream s;
-  md::write_xyz(s, e);
-  return s.str();
-}
 
 // ---- md prepare ----------------------------------------------------------------------------
 void run_prepare(const RunOptions& opt) {
@@ -99,60 +90,6 @@ fs::path resolve_from(const fs::path& from) {
   if (!fs::exists(from)) throw core::Error("--from " + from.string() + ": no such file or folder");
   return from;
 }
-
-// The columns of trace.csv (extend at the end only: tools read them by name).
-const std::vector<std::string> kTraceColumns = {
-    "t", "strain", "sigma_xy", "p_xx", "p_yy", "l_y", "contacts", "mean_g", "kinetic", "sigma_xy_diss",
-    "sigma_yx_diss", "sigma_xy_kin", "sigma_xx", "sigma_yy", "offset", "step", "min_distance_ratio"};
-
-// The files of md shear. trace.csv grows with the run (core::GrowingCsv): created at the first
-// checkpoint, appended at every later one; a resumed run first continues the trace of the run it
-// resumes (its rows up to the checkpoint's step). At a checkpoint the trace is written before
-// the checkpoint itself, so a kill between the two leaves rows past the checkpoint (dropped on
-// resume), never a checkpoint past the trace. run.json is rewritten at every checkpoint too
-// ("finished": false until the end), so even a killed run leaves its description.
-class ShearFiles : public md::ShearObserver {
- public:
-  ShearFiles(fs::path out, std::string meta, bool quiet, std::int64_t last, std::function<void()> on_checkpoint)
-      : out_(std::move(out)), meta_(std::move(meta)), progress_("md shear", double(last), quiet, "steps"),
-        trace_(out_ / "trace.csv", kTraceColumns, "step"), on_checkpoint_(std::move(on_checkpoint)) {}
-
-  //! Continues the trace of the run being resumed (up to its checkpoint at `step`).
-  std::size_t resume_trace(const fs::path& earlier, std::int64_t step) {
-    return trace_.resume(earlier, double(step));
-  }
-  void sample(const md::Engine& e, const md::Analysis& a) override {
-    const auto& o = e.last();
-    const double n = double(e.particles().size());
-    trace_.add({e.time(), e.strain(), o.interaction.xy, o.p_xx(), o.p_yy(), e.box().ly, double(o.contacts),
-                a.mean_g, o.kinetic_energy / n, o.dissipative.xy, o.dissipative.yx, o.kinetic.xy,
-                o.interaction.xx, o.interaction.yy, e.box().offset, double(e.step_count()),
-                a.min_distance_ratio});
-    progress_.set(double(e.step_count()));
-  }
-  void snapshot(const md::Engine& e) override {
-    write_text(out_ / ("snap_" + step_name(e.step_count()) + ".xyz"), xyz_text(e));
-  }
-  void checkpoint(const md::Engine& e, const std::string& state) override {
-    trace_.flush();
-    write_text(out_ / "last.xyz", xyz_text(e));
-    md::write_checkpoint(out_ / "checkpoint.bin", meta_, state);
-    if (on_checkpoint_) on_checkpoint_();
-  }
-  void unstable(const std::string& good) override {
-    // the trace may now run past the good state: the resume drops those rows
-    trace_.flush();
-    md::write_checkpoint(out_ / "checkpoint.bin", meta_, good);
-  }
-  void finish() { progress_.finish(); }
-
- private:
-  fs::path out_;
-  std::string meta_;
-  core::Progress progress_;
-  core::GrowingCsv trace_;
-  std::function<void()> on_checkpoint_;
-};
 
 // The files a shear run writes into its folder (removed by --fresh before a new run there).
 bool is_shear_output(const fs::path& p) {
@@ -255,7 +192,7 @@ void run_shear(const RunOptions& opt, const std::string& from_arg, bool fresh) {
   };
 
   core::install_stop_handler();
-  ShearFiles files(out, cfg.to_toml(), opt.quiet, last, [&] { describe(false, false); });
+  md::ShearOutput files(out, cfg.to_toml(), opt.quiet, last, [&] { describe(false, false); });
   if (resume) {
     const fs::path earlier = from_dir / "trace.csv";
     const std::size_t kept = files.resume_trace(earlier, e.step_count());

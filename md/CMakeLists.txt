@@ -11,6 +11,7 @@ add_library(md
   src/state_io.cpp
   src/io.cpp
   src/protocols.cpp
+  src/shear_output.cpp
   src/config.cpp)
 target_include_directories(md PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(md PUBLIC aging core PRIVATE agingshear_warnings)

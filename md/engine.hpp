@@ -46,79 +46,17 @@
 #include "core/error.hpp"
 #include "md/box.hpp"
 #include "md/evaluators.hpp"
+#include "md/observables.hpp"
+#include "md/params.hpp"
+#include "md/particles.hpp"
 
 namespace md {
-
-enum class Barostat : int { none = 0, normal = 1, isotropic = 2 };
-
-//! Parameters of the engine (validated by validate(); inner code trusts them).
-struct Params {
-  double dt = 0.01;            //!< time step
-  double damping = 0.3;        //!< C of the contact dashpot
-  double v0 = 0.01;            //!< depth V0 of the aging well
-  double alpha = 0.99;         //!< inner edge of the aging well, in units of S
-  double skin = 0.5;           //!< Verlet skin
-  double drag = 0.0;           //!< background drag gamma on v - u(y) (preparation)
-  Barostat barostat = Barostat::none;
-  double pressure = 0.2;       //!< target P of the barostat
-  double barostat_tau = 10.0;  //!< tau_p
-  double barostat_modulus = 4.0;  //!< M, a modulus scale (see header)
-  // instability detection: only what a blow-up shows (docs/md.md, "Instability detection")
-  double max_step_move = 0.2;  //!< largest |v dt| allowed in one step
-  double max_kinetic = 1.0;    //!< largest kinetic energy per disk relative to the flow (runaway)
-  //! Smallest d/S allowed for a pair in contact (0: off, the default). Deep overlaps are not a
-  //! blow-up in this model: aged contacts in tension let force chains carry several times the
-  //! mean contact force (docs/md.md); a user may still want a geometric stop.
-  double min_distance_ratio = 0.0;
-
-  //! Throws core::Error naming the key (prefix + field) of the first invalid value.
-  void validate(const std::string& prefix = "md.") const;
-};
-
-//! Particles in structure-of-arrays form. Positions lie in [0, lx) x [0, ly).
-struct Particles {
-  std::vector<double> x, y, vx, vy, fx, fy, radius;
-  std::vector<std::int32_t> id;      //!< original index (stable across sorting)
-  std::vector<std::uint8_t> tracer;  //!< 1 for tracer particles
-  std::size_t size() const { return x.size(); }
-  void resize(std::size_t n);
-};
-
-//! A stress tensor in the paper's convention (see header). xy = sum f_x dy, yx = sum f_y dx.
-struct Tensor {
-  double xx = 0.0, xy = 0.0, yx = 0.0, yy = 0.0;
-};
-
-//! What one step measures (from the force pass and the second half kick).
-struct StepObservables {
-  Tensor interaction, dissipative, kinetic;
-  std::int64_t contacts = 0;       //!< pairs with d < S
-  double kinetic_energy = 0.0;     //!< (1/2) sum m c^2, c relative to the flow
-  double min_distance_ratio = 1.0; //!< smallest d/S among contacts if below the limit, else 1
-  double p_xx() const { return -(interaction.xx + dissipative.xx + kinetic.xx); }
-  double p_yy() const { return -(interaction.yy + dissipative.yy + kinetic.yy); }
-};
-
-//! Costlier observables, computed on demand from the current state (no state change).
-struct Analysis {
-  double potential_energy = 0.0;  //!< sum over pairs of V_el + G V_ag
-  double kinetic_energy = 0.0;    //!< (1/2) sum m v^2 (lab frame)
-  double mean_g = 0.0;            //!< mean G(tau) over contacts
-  std::int64_t contacts = 0;
-  double min_distance_ratio = 1.0; //!< smallest d/S over the contacts (1 with none)
-  std::vector<double> g_tot;      //!< per particle (current order): mean G over its contacts
-};
 
 //! Raised when the integration becomes unstable; the message names the step and a likely cause.
 class InstabilityError : public core::Error {
  public:
   using core::Error::Error;
 };
-
-//! Rough largest stable time step of velocity Verlet for the stiffest contact:
-//! dt_max = sqrt(2 / k_max), k_max = 2 + G_max * 6 V0 / ((1 - alpha) S_min)^2 (pair of reduced
-//! mass 1/2, omega^2 = 2 k_max); g_max is the largest G expected, s_min the smallest R_i + R_j.
-double stable_dt_estimate(const Params& p, double g_max, double s_min);
 
 // (The performance knobs of the force pass, for tests and benchmarks: md/tuning.hpp.)
 
