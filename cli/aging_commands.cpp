@@ -49,11 +49,12 @@ aging::Law law_of_kind(core::Config cfg, const std::string& kind) {
 }
 
 void run_curve(const RunOptions& opt, bool compare) {
-  auto cfg = resolve_config(curve_defaults(), opt);
-  core::RunInfo info("aging curve", cfg, opt.seed, core::threads());
+  RunContext run("aging curve", curve_defaults(), opt);
+  const core::Config& cfg = run.cfg;
+  auto& info = run.info;
   const auto law = aging::from_config(cfg, 1.0);
   const auto s = ages(cfg);
-  const std::filesystem::path out = opt.out;
+  const std::filesystem::path& out = run.out;
 
   core::CsvWriter csv(out / "aging_curve.csv", {"s", "g", "dg_ds", "integral"});
   for (double si : s) csv.row({si, law.value(si), law.derivative(si), law.integral(si)});
@@ -83,9 +84,8 @@ void run_curve(const RunOptions& opt, bool compare) {
     plot_args.push_back((out / "aging_compare.csv").string());
     plot_args.push_back((out / "aging_compare.png").string());
   }
-  core::plot("aging_curve.py", plot_args);
-  info.write(out);
-  core::info("aging curve: wrote " + (out / "aging_curve.csv").string());
+  run.plot("aging_curve.py", plot_args);
+  run.finish("aging curve: wrote " + (out / "aging_curve.csv").string());
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/config.hpp"
+#include "core/run_info.hpp"
 
 namespace cli {
 
@@ -38,6 +39,22 @@ std::shared_ptr<RunOptions> add_run_options(CLI::App* cmd, std::string default_o
 //! Defaults text -> file -> --set overrides, validated. Also applies --threads, --quiet and
 //! --no-plot, and creates the output directory.
 core::Config resolve_config(std::string_view defaults_toml, const RunOptions& opt);
+
+//! What every run command does around its work, once: the resolved configuration (defaults,
+//! --config, --set; --threads, --quiet, --no-plot applied; the output folder created), its
+//! run.json (RunInfo, written by finish()), the files' folder and the figures.
+struct RunContext {
+  RunContext(std::string tool, std::string_view defaults_toml, const RunOptions& opt);
+  core::Config cfg;
+  std::filesystem::path out;
+  core::RunInfo info;
+  //! A file of the run's folder.
+  std::filesystem::path file(const std::string& name) const { return out / name; }
+  //! Draws plots/<script> (nothing with --no-plot; a warning if matplotlib is missing).
+  void plot(const std::string& script, const std::vector<std::string>& args) const;
+  //! Writes run.json and prints the closing line (unless --quiet).
+  void finish(const std::string& message) const;
+};
 
 //! Adds a `defaults` subcommand to a tool that prints its documented default configuration.
 void add_print_defaults(CLI::App* group, std::string name, std::string defaults_toml);

@@ -38,6 +38,18 @@ core::Config resolve_config(std::string_view defaults_toml, const RunOptions& op
   return cfg;
 }
 
+RunContext::RunContext(std::string tool, std::string_view defaults_toml, const RunOptions& opt)
+    : cfg(resolve_config(defaults_toml, opt)), out(opt.out), info(std::move(tool), cfg, opt.seed, core::threads()) {}
+
+void RunContext::plot(const std::string& script, const std::vector<std::string>& args) const {
+  core::plot(script, args);
+}
+
+void RunContext::finish(const std::string& message) const {
+  info.write(out);
+  core::info(message);
+}
+
 void add_print_defaults(CLI::App* group, std::string name, std::string defaults_toml) {
   auto* cmd = group->add_subcommand(
       "defaults", "Print the documented default configuration of `" + name + "` (a valid --config file)");

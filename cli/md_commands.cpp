@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/growing_csv.hpp"
 #include "core/plot.hpp"
 #include "core/progress.hpp"
@@ -34,12 +35,13 @@ void write_text(const fs::path& path, const std::string& text) { core::write_fil
 
 // ---- md prepare ----------------------------------------------------------------------------
 void run_prepare(const RunOptions& opt) {
-  auto cfg = resolve_config(md::default_toml(), opt);
-  core::RunInfo info("md prepare", cfg, opt.seed, core::threads());
+  RunContext run("md prepare", md::default_toml(), opt);
+  const core::Config& cfg = run.cfg;
+  auto& info = run.info;
   const md::Params params = md::params_from_config(cfg);
   const md::PrepareSpec spec = md::prepare_from_config(cfg);
   const auto n = static_cast<std::size_t>(cfg.get_int("md.n"));
-  const fs::path out = opt.out;
+  const fs::path& out = run.out;
   core::install_stop_handler();
   core::RandomStream rng(opt.seed);
   core::Progress progress("md prepare", static_cast<double>(spec.max_steps), opt.quiet, "steps");
@@ -69,13 +71,12 @@ void run_prepare(const RunOptions& opt) {
   info.result("potential_energy_per_disk", r.potential_energy);
   info.result("kinetic_energy_per_disk", r.kinetic_energy);
   info.result("l", box.lx);
-  info.write(out);
-  core::plot("md_snapshot.py", {(out / "packing.xyz").string(), (out / "packing.png").string()});
+  run.plot("md_snapshot.py", {(out / "packing.xyz").string(), (out / "packing.png").string()});
   if (!r.settled)
     core::warn("md prepare: not settled after " + std::to_string(r.steps) + " steps (pressure " +
-               std::to_string(r.pressure) + "); raise md.prep_max_steps or loosen the tolerances");
-  core::info("md prepare: " + std::to_string(n) + " disks at p = " + std::to_string(r.pressure) +
-             ", phi = " + std::to_string(r.phi) + " after " + std::to_string(r.steps) + " steps -> " +
+               core::format_short(r.pressure) + "); raise md.prep_max_steps or loosen the tolerances");
+  run.finish("md prepare: " + std::to_string(n) + " disks at p = " + core::format_short(r.pressure) +
+             ", phi = " + core::format_short(r.phi) + " after " + std::to_string(r.steps) + " steps -> " +
              (out / "packing.xyz").string());
 }
 
@@ -157,7 +158,7 @@ void run_shear(const RunOptions& opt, const std::string& from_arg, bool fresh) {
   if (e.step_count() >= last) {
     // A finished run resumed with the same target: nothing to do, nothing written.
     core::warn("md shear: " + from.string() + " is already at step " + std::to_string(e.step_count()) +
-               " (strain " + std::to_string(e.strain()) + "), the target is step " + std::to_string(last) +
+               " (strain " + core::format_short(e.strain()) + "), the target is step " + std::to_string(last) +
                "; nothing done (raise md.strain or md.time to go on)");
     return;
   }
@@ -216,20 +217,21 @@ void run_shear(const RunOptions& opt, const std::string& from_arg, bool fresh) {
     core::info("md shear: stopped at step " + std::to_string(e.step_count()) + "; continue with `agingshear md shear --from " +
                out.string() + " --out " + out.string() + "`");
   else
-    core::info("md shear: " + std::to_string(e.step_count()) + " steps, strain " + std::to_string(e.strain()) +
+    core::info("md shear: " + std::to_string(e.step_count()) + " steps, strain " + core::format_short(e.strain()) +
                " -> " + (out / "trace.csv").string());
 }
 
 // ---- md forces -----------------------------------------------------------------------------
 void run_forces(const RunOptions& opt, const std::string& in, const std::shared_ptr<double>& age) {
-  auto cfg = resolve_config(md::default_toml(), opt);
-  core::RunInfo info("md forces", cfg, opt.seed, core::threads());
+  RunContext run("md forces", md::default_toml(), opt);
+  const core::Config& cfg = run.cfg;
+  auto& info = run.info;
   md::Params params = md::params_from_config(cfg);
   params.barostat = md::Barostat::none;
   params.min_distance_ratio = 0.0;
   const aging::Aging ag = aging::from_config(cfg, 0.0);
   const md::Snapshot s = md::read_xyz(resolve_from(in));
-  const fs::path out = opt.out;
+  const fs::path& out = run.out;
   auto engine = [&](double damping) {
     md::Params q = params;
     q.damping = damping;
@@ -259,8 +261,7 @@ void run_forces(const RunOptions& opt, const std::string& in, const std::shared_
   info.result("in", in);
   info.result("contacts", o.contacts);
   info.result("sigma_xy", o.interaction.xy);
-  info.write(out);
-  core::info("md forces: " + std::to_string(n) + " disks, " + std::to_string(o.contacts) + " contacts -> " +
+  run.finish("md forces: " + std::to_string(n) + " disks, " + std::to_string(o.contacts) + " contacts -> " +
              (out / "forces.csv").string() + ", " + (out / "stress.csv").string());
 }
 

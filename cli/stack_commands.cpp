@@ -7,6 +7,7 @@
 #include "cli/commands.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/plot.hpp"
 #include "core/progress.hpp"
 #include "core/run_info.hpp"
@@ -18,11 +19,7 @@ namespace {
 
 namespace ls = layer_stack;
 
-std::string fmt(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string fmt(double v) { return core::format_short(v); }
 
 nlohmann::json band_json(const ls::Band& b) {
   return {{"width", b.width},       {"centre", b.centre},     {"rate", b.rate},
@@ -47,12 +44,13 @@ void write_profile(const std::filesystem::path& path, const std::vector<double>&
 }
 
 void run_run(const RunOptions& opt) {
-  auto cfg = resolve_config(ls::default_toml(), opt);
-  core::RunInfo info("stack run", cfg, opt.seed, core::threads());
+  RunContext run("stack run", ls::default_toml(), opt);
+  const core::Config& cfg = run.cfg;
+  auto& info = run.info;
   const auto sp = ls::stack_from_config(cfg);
   const auto solver = ls::solver_from_config(cfg);
   const auto rp = ls::run_from_config(cfg);
-  const std::filesystem::path out = opt.out;
+  const std::filesystem::path& out = run.out;
   core::info("stack run: N = " + std::to_string(sp.layers) + ", gdot = " + fmt(rp.rate) + ", " +
              ls::to_string(sp.coupling_kind) + " coupling " + fmt(sp.coupling) + ", solver " +
              ls::to_string(solver.kind));
@@ -79,23 +77,23 @@ void run_run(const RunOptions& opt) {
   info.result("drop_max", r.drop_max);
   info.result("band", band_json(r.band));
   info.result("solver_stats", stats_json(r));
-  core::plot("stack_run.py", {out.string(), fmt(rp.rate), std::to_string(sp.layers),
-                              ls::to_string(sp.coupling_kind) + " " + fmt(sp.coupling)});
-  info.write(out);
-  core::info("stack run: sigma = " + fmt(r.sigma_mean) + " +- " + fmt(r.sigma_std) + ", band width " +
+  run.plot("stack_run.py", {out.string(), fmt(rp.rate), std::to_string(sp.layers),
+                            ls::to_string(sp.coupling_kind) + " " + fmt(sp.coupling)});
+  run.finish("stack run: sigma = " + fmt(r.sigma_mean) + " +- " + fmt(r.sigma_std) + ", band width " +
              std::to_string(r.band.width) + " (" + std::to_string(r.band.clusters) + " cluster(s)), rate in band " +
              fmt(r.band.rate) + "; " + std::to_string(r.crossings_total) + " crossings in " + fmt(r.cpu_seconds) +
              " s; wrote " + out.string());
 }
 
 void run_flowcurve(const RunOptions& opt) {
-  auto cfg = resolve_config(ls::default_toml(), opt);
-  core::RunInfo info("stack flowcurve", cfg, opt.seed, core::threads());
+  RunContext run("stack flowcurve", ls::default_toml(), opt);
+  const core::Config& cfg = run.cfg;
+  auto& info = run.info;
   const auto sp = ls::stack_from_config(cfg);
   const auto solver = ls::solver_from_config(cfg);
   auto rp = ls::run_from_config(cfg);
   const auto sweep = ls::flowcurve_from_config(cfg);
-  const std::filesystem::path out = opt.out;
+  const std::filesystem::path& out = run.out;
   core::Progress progress("stack flowcurve", double(sweep.rates.size()), opt.quiet, " rates");
   const auto fc = ls::flow_curve(sp, solver, rp, sweep, core::RandomStream(opt.seed), [&] { progress.add(1.0); });
   progress.finish();
@@ -142,10 +140,9 @@ void run_flowcurve(const RunOptions& opt) {
   info.result("crossings_total", crossings);
   info.result("cpu_seconds_total", cpu);
   info.result("cpu_seconds_per_crossing", crossings > 0 ? cpu / double(crossings) : 0.0);
-  core::plot("stack_flowcurve.py", {out.string(), std::to_string(sp.layers), fmt(lr.gdot_0), fmt(lr.sigma_0),
-                                    fmt(fc.lever_single.gdot_0)});
-  info.write(out);
-  core::info("stack flowcurve: " + std::to_string(fc.points.size()) + " rates in " + fmt(fc.wall_seconds) +
+  run.plot("stack_flowcurve.py", {out.string(), std::to_string(sp.layers), fmt(lr.gdot_0), fmt(lr.sigma_0),
+                                  fmt(fc.lever_single.gdot_0)});
+  run.finish("stack flowcurve: " + std::to_string(fc.points.size()) + " rates in " + fmt(fc.wall_seconds) +
              " s (" + std::to_string(crossings) + " crossings, " +
              fmt(crossings > 0 ? 1e6 * cpu / double(crossings) : 0.0) + " us CPU each); sigma_0 = " +
              fmt(lr.sigma_0) + ", gdot_0 = " + fmt(lr.gdot_0) + (coupled ? " (coupled reference; single interface: " + fmt(fc.lever_single.gdot_0) + ")" : "") +
@@ -154,13 +151,14 @@ void run_flowcurve(const RunOptions& opt) {
 }
 
 void run_stop(const RunOptions& opt) {
-  auto cfg = resolve_config(ls::default_toml(), opt);
-  core::RunInfo info("stack stop", cfg, opt.seed, core::threads());
+  RunContext run("stack stop", ls::default_toml(), opt);
+  const core::Config& cfg = run.cfg;
+  auto& info = run.info;
   const auto sp = ls::stack_from_config(cfg);
   const auto solver = ls::solver_from_config(cfg);
   const auto stp = ls::stop_from_config(cfg);
   const double threshold = cfg.get_double("stack.band_threshold");
-  const std::filesystem::path out = opt.out;
+  const std::filesystem::path& out = run.out;
   std::vector<ls::StopResult> res(2);
   core::parallel_for(2, [&](std::size_t i) {
     res[i] = ls::stop_protocol(sp, solver, stp, threshold, i == 1, core::RandomStream(opt.seed));
@@ -214,8 +212,8 @@ void run_stop(const RunOptions& opt) {
                std::to_string(r.band_at_stop.width) + " layers");
   }
   info.result("t_stop", res[0].t_stop);
-  core::plot("stack_stop.py", {out.string()});
-  info.write(out);
+  run.plot("stack_stop.py", {out.string()});
+  run.finish("stack stop: wrote " + out.string());
 }
 
 }  // namespace

@@ -1,6 +1,10 @@
 // core/src/csv.cpp -- CSV writer and reader.
 #include "core/csv.hpp"
 
+#include <cstdio>
+
+#include "core/format.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -90,6 +94,12 @@ CsvTable read_csv(const std::filesystem::path& path) {
     t.rows.push_back(std::move(r));
   }
   return t;
+}
+
+std::string format_short(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
 }
 
 }  // namespace core

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/threads.hpp"
 #include "md/engine.hpp"
 
@@ -55,12 +56,7 @@ inline int nthreads_for(std::size_t n) {
 #endif
 }
 
-inline std::string num(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
+inline std::string num(double v) { return core::format_short(v); }
 
 // The even split: the contiguous blocks [b0, b1) of thread t of nt. Every per-particle loop of a
 // pass uses one split (ForcePass::bounds), so each thread keeps its particles (and their list
