@@ -1,6 +1,9 @@
 // cli/pt_commands.cpp -- the `agingshear pt` tools: flowcurve, trace, workprecision, defaults.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "cli/commands.hpp"
 #include "core/csv.hpp"
@@ -21,13 +24,44 @@ std::string fmt(double v) {
   std::snprintf(b, sizeof b, "%.6g", v);
   return b;
 }
+std::string fmt4(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+std::string fmt2(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.2g", v);
+  return b;
+}
+
+const std::vector<std::string> kFlowColumns = {"rate", "sigma_mean", "sigma_std", "sigma_sem", "dwell_mean", "wells",
+                                               "sigma_exit_mean", "sigma_exit_max", "time", "steps", "cpu_seconds"};
+
+std::vector<double> flow_row(const pt::FlowCurvePoint& p) {
+  return {p.rate, p.sigma_mean, p.sigma_std, p.sigma_sem, p.dwell_mean, double(p.wells), p.sigma_exit_mean,
+          p.sigma_exit_max, p.time, double(p.steps), p.cpu_seconds};
+}
 
 void write_flowcurve(const std::filesystem::path& path, const pt::FlowCurve& fc) {
-  core::CsvWriter csv(path, {"rate", "sigma_mean", "sigma_std", "sigma_sem", "dwell_mean", "wells",
-                             "sigma_exit_mean", "sigma_exit_max", "time", "steps", "cpu_seconds"});
-  for (const auto& p : fc.points)
-    csv.row({p.rate, p.sigma_mean, p.sigma_std, p.sigma_sem, p.dwell_mean, double(p.wells), p.sigma_exit_mean,
-             p.sigma_exit_max, p.time, double(p.steps), p.cpu_seconds});
+  core::CsvWriter csv(path, kFlowColumns);
+  for (const auto& p : fc.points) csv.row(flow_row(p));
+  csv.commit();
+}
+
+// The rates added around the reentrant minimum: flowcurve.csv's columns plus the round, by rate.
+void write_minimum(const std::filesystem::path& path, const pt::RefinedMinimum& m) {
+  auto cols = kFlowColumns;
+  cols.push_back("round");
+  core::CsvWriter csv(path, cols);
+  std::vector<std::size_t> order(m.added.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return m.added[a].rate < m.added[b].rate; });
+  for (auto i : order) {
+    auto row = flow_row(m.added[i]);
+    row.push_back(double(m.added_round[i]));
+    csv.row(row);
+  }
   csv.commit();
 }
 
@@ -37,6 +71,32 @@ nlohmann::json fit_json(const pt::LinearFit& f) {
 
 nlohmann::json min_json(const pt::ReentrantMinimum& m) {
   return {{"reentrant", m.reentrant}, {"rate", m.rate}, {"sigma", m.sigma}, {"depth", m.depth}};
+}
+
+nlohmann::json refined_json(const pt::RefinedMinimum& m, const pt::FlowCurveParams& sweep) {
+  auto j = min_json(m.coarse);
+  j["coarse"] = min_json(m.coarse);
+  j["refined"] = m.refined;
+  if (!m.refined) return j;
+  j["rate"] = m.rate;
+  j["rate_err"] = m.rate_err;
+  j["rate_lo"] = m.rate_lo;
+  j["rate_hi"] = m.rate_hi;
+  j["sigma"] = m.sigma;
+  j["sigma_err"] = m.sigma_err;
+  j["depth"] = m.depth;
+  j["converged"] = m.converged;
+  j["rounds"] = m.rounds;
+  j["rates_added"] = m.added.size();
+  j["spacing_log10"] = m.spacing;
+  j["flat_width_log10"] = std::isfinite(m.flat_width) ? nlohmann::json(m.flat_width) : nlohmann::json(nullptr);
+  j["criterion"] =
+      "vertex of the parabola in log10 rate through the lowest point and its neighbours; sigma_err from their "
+      "sigma_sem; log-rate error max(h/2, sqrt(sigma_err/a)); converged when the spacing h <= max(log10(1 + " +
+      fmt(sweep.refine_rate_tol) + "), sqrt(sigma_err/a)) and the last round moved the estimate less than its "
+      "errors (or sigma by < " + fmt(sweep.refine_sigma_tol) + " relative)";
+  j["cpu_seconds"] = m.cpu_seconds;
+  return j;
 }
 
 void run_flowcurve(const RunOptions& opt) {
@@ -53,7 +113,10 @@ void run_flowcurve(const RunOptions& opt) {
   core::Progress progress("pt flowcurve", tasks, opt.quiet, " tasks");
   auto tick = [&] { progress.add(1.0); };
 
-  const auto fc = pt::flow_curve(model, solver, sweep, root, tick);
+  std::shared_ptr<pt::AgingPropagator> table;  // the exact solver's table, shared with the refinement
+  if (solver.kind == pt::SolverKind::exact && model.landscape.kind == pt::LandscapeKind::parabolic)
+    table = pt::make_propagator(model.aging, model.k0);
+  const auto fc = pt::flow_curve(model, solver, sweep, root, tick, table);
   write_flowcurve(out / "flowcurve.csv", fc);
   pt::FlowCurve ref;
   if (reference) {
@@ -67,14 +130,19 @@ void run_flowcurve(const RunOptions& opt) {
   const auto& linear = reference ? ref : fc;
   // the linear law is the non-aging one: fit only a curve without aging
   const auto fit = (reference || !aged) ? pt::fit_linear(linear, sweep.fit_rate_max) : pt::LinearFit{};
-  const auto mn = pt::find_minimum(fc);
+  const auto w_refine = std::chrono::steady_clock::now();
+  const auto mn = pt::refine_minimum(model, solver, sweep, root, fc, table);
+  const double refine_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w_refine).count();
+  if (mn.refined) write_minimum(out / "minimum.csv", mn);
   info.result("aging_kind", fc.aging_kind);
   info.result("solver", pt::to_string(solver.kind));
   info.result("fit_noaging", fit_json(fit));
-  info.result("minimum", min_json(mn));
+  auto mj = refined_json(mn, sweep);
+  if (mn.refined) mj["wall_seconds"] = refine_wall;
+  info.result("minimum", mj);
   if (reference) info.result("minimum_noaging", min_json(pt::find_minimum(ref)));
-  const double cpu = fc.cpu_seconds + ref.cpu_seconds;
-  const double wells = double(fc.wells_total + ref.wells_total);
+  const double cpu = fc.cpu_seconds + ref.cpu_seconds + mn.cpu_seconds;
+  const double wells = double(fc.wells_total + ref.wells_total + mn.wells_total);
   info.result("cpu_seconds", cpu);
   info.result("wells_total", wells);
   info.result("wells_per_cpu_second", wells / std::max(cpu, 1e-9));
@@ -83,8 +151,15 @@ void run_flowcurve(const RunOptions& opt) {
                                    reference ? (out / "flowcurve_noaging.csv").string() : std::string("-"),
                                    fc.aging_kind};
   if (fit.ok) {
+    args.push_back("--fit");
     args.push_back(fmt(fit.sigma_c));
     args.push_back(fmt(fit.C));
+  }
+  if (mn.reentrant) {
+    args.push_back("--minimum");
+    args.push_back(mn.refined ? (out / "minimum.csv").string() : std::string("-"));
+    for (double v : {mn.rate, mn.rate_lo, mn.rate_hi, mn.sigma, mn.sigma_err}) args.push_back(fmt(v));
+    args.push_back(mn.refined ? (mn.converged ? "converged" : "not-converged") : "coarse");
   }
   core::plot("pt_flowcurve.py", args);
   info.write(out);
@@ -94,9 +169,16 @@ void run_flowcurve(const RunOptions& opt) {
     core::info("pt flowcurve: without aging gdot = C (sigma - sigma_c), sigma_c = " + fmt(fit.sigma_c) + ", C = " +
                fmt(fit.C) + " (r2 = " + fmt(fit.r2) + ", " + std::to_string(fit.points) + " rates <= " +
                fmt(sweep.fit_rate_max) + ")");
-  if (mn.reentrant)
+  if (mn.reentrant && mn.refined)
+    core::info("pt flowcurve: reentrant, minimum sigma = " + fmt4(mn.sigma) + " +- " + fmt2(mn.sigma_err) +
+               " at gdot = " + fmt4(mn.rate) + " +- " + fmt2(mn.rate_err) + " (" + fmt4(mn.rate_lo) + " .. " +
+               fmt4(mn.rate_hi) + "), depth " + fmt4(mn.depth) + "; " +
+               (mn.converged ? "converged" : "NOT converged") + " in " + std::to_string(mn.rounds) + " rounds, " +
+               std::to_string(mn.added.size()) + " rates added (minimum.csv, " + fmt2(refine_wall) +
+               " s); the given rates alone: " + fmt4(mn.coarse.sigma) + " at " + fmt4(mn.coarse.rate));
+  else if (mn.reentrant)
     core::info("pt flowcurve: reentrant, minimum sigma = " + fmt(mn.sigma) + " at gdot = " + fmt(mn.rate) +
-               ", depth " + fmt(mn.depth));
+               ", depth " + fmt(mn.depth) + " (on the given rates only: pt.refine_minimum = false)");
   else
     core::info("pt flowcurve: not reentrant (lowest sigma at gdot = " + fmt(mn.rate) + ")");
   core::info("pt flowcurve: " + fmt(wells) + " wells in " + fmt(cpu) + " CPU s (" + fmt(wells / std::max(cpu, 1e-9)) +
@@ -230,7 +312,8 @@ void register_pt(CLI::App& app) {
 }
 
 void demo_steps_pt(std::vector<std::vector<std::string>>& steps, const std::string& out_root) {
-  // The reentrant flow curve with and without aging (13 rates, 1e-5 .. 10), then sigma(t).
+  // The reentrant flow curve with and without aging (13 rates, 1e-5 .. 10; the rate grid refined
+  // around its minimum, pt.refine_minimum), then sigma(t).
   steps.push_back({"pt", "flowcurve", "--out", out_root + "/pt-flowcurve", "--set", "pt.wells=1000", "--set",
                    "pt.seeds=2"});
   steps.push_back({"pt", "trace", "--out", out_root + "/pt-trace"});

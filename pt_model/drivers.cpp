@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <limits>
 
 #include "core/error.hpp"
 #include "core/threads.hpp"
@@ -91,12 +92,12 @@ FlowCurvePoint pool(double rate, const std::vector<SteadyState>& seeds) {
 }
 
 FlowCurve flow_curve(const ModelParams& model, const SolverParams& solver, const FlowCurveParams& sweep,
-                     const core::RandomStream& root, const std::function<void()>& tick) {
+                     const core::RandomStream& root, const std::function<void()>& tick,
+                     std::shared_ptr<AgingPropagator> table) {
   model.validate();
   solver.validate();
   sweep.validate();
-  std::shared_ptr<AgingPropagator> table;
-  if (solver.kind == SolverKind::exact) table = make_propagator(model.aging, model.k0);
+  if (solver.kind == SolverKind::exact && !table) table = make_propagator(model.aging, model.k0);
   const std::size_t nr = sweep.rates.size(), ns = std::size_t(sweep.seeds);
   std::vector<SteadyState> res(nr * ns);
   core::parallel_for(nr * ns, [&](std::size_t task) {
@@ -175,6 +176,122 @@ ReentrantMinimum find_minimum(const FlowCurve& curve) {
     }
   }
   return m;
+}
+
+namespace {
+
+// The minimum estimate on points sorted by rate (see RefinedMinimum).
+struct MinimumEstimate {
+  bool ok = false;  // the lowest point has a neighbour on each side
+  std::size_t k = 0;
+  double x = 0.0, sigma = 0.0, sigma_err = 0.0, dx = 0.0, h = 0.0, w = 0.0;
+};
+
+MinimumEstimate estimate_minimum(const std::vector<FlowCurvePoint>& P) {
+  MinimumEstimate e;
+  if (P.size() < 3) return e;
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < P.size(); ++i)
+    if (P[i].sigma_mean < P[k].sigma_mean) k = i;
+  e.k = k;
+  if (k == 0 || k + 1 >= P.size()) return e;
+  e.ok = true;
+  auto sem = [](const FlowCurvePoint& p) { return std::isfinite(p.sigma_sem) ? p.sigma_sem : 0.0; };
+  const double x0 = std::log10(P[k - 1].rate), x1 = std::log10(P[k].rate), x2 = std::log10(P[k + 1].rate);
+  const double y0 = P[k - 1].sigma_mean, y1 = P[k].sigma_mean, y2 = P[k + 1].sigma_mean;
+  e.h = std::max(x1 - x0, x2 - x1);
+  const double d1 = (y1 - y0) / (x1 - x0), d2 = (y2 - y1) / (x2 - x1);
+  const double a = (d2 - d1) / (x2 - x0);  // sigma = y1 + d1 (x - x1) + a (x - x0)(x - x1)
+  double xm = x1;
+  if (a > 0) xm = 0.5 * (x0 + x1) - d1 / (2.0 * a);
+  if (a > 0 && xm > x0 && xm < x2) {
+    e.x = xm;
+    e.sigma = y1 + d1 * (xm - x1) + a * (xm - x0) * (xm - x1);
+    // Lagrange weights at the vertex
+    const double L0 = (xm - x1) * (xm - x2) / ((x0 - x1) * (x0 - x2));
+    const double L1 = (xm - x0) * (xm - x2) / ((x1 - x0) * (x1 - x2));
+    const double L2 = (xm - x0) * (xm - x1) / ((x2 - x0) * (x2 - x1));
+    e.sigma_err = std::sqrt(L0 * L0 * sem(P[k - 1]) * sem(P[k - 1]) + L1 * L1 * sem(P[k]) * sem(P[k]) +
+                            L2 * L2 * sem(P[k + 1]) * sem(P[k + 1]));
+    e.w = std::sqrt(e.sigma_err / a);
+    e.dx = std::max(0.5 * e.h, e.w);
+  } else {  // not convex: the noise dominates at this spacing; the minimum lies between the neighbours
+    e.x = x1;
+    e.sigma = y1;
+    e.sigma_err = sem(P[k]);
+    e.w = std::numeric_limits<double>::infinity();
+    e.dx = e.h;
+  }
+  return e;
+}
+
+// Sorts by rate and keeps one point per rate (a rate given twice has the same landscapes and result).
+void sort_by_rate(std::vector<FlowCurvePoint>& P) {
+  std::sort(P.begin(), P.end(), [](const FlowCurvePoint& a, const FlowCurvePoint& b) { return a.rate < b.rate; });
+  P.erase(std::unique(P.begin(), P.end(), [](const FlowCurvePoint& a, const FlowCurvePoint& b) { return a.rate == b.rate; }),
+          P.end());
+}
+
+}  // namespace
+
+RefinedMinimum refine_minimum(const ModelParams& model, const SolverParams& solver, const FlowCurveParams& sweep,
+                              const core::RandomStream& root, const FlowCurve& curve,
+                              std::shared_ptr<AgingPropagator> table) {
+  RefinedMinimum r;
+  r.coarse = find_minimum(curve);
+  r.reentrant = r.coarse.reentrant;
+  r.rate = r.rate_lo = r.rate_hi = r.coarse.rate;
+  r.sigma = r.coarse.sigma;
+  r.depth = r.coarse.depth;
+  if (!r.reentrant || !sweep.refine_minimum || curve.points.size() < 3) return r;
+  if (solver.kind == SolverKind::exact && !table) table = make_propagator(model.aging, model.k0);
+  std::vector<FlowCurvePoint> P = curve.points;
+  sort_by_rate(P);
+  const double sigma_lowest_rate = P.front().sigma_mean;
+  const double htol = std::log10(1.0 + sweep.refine_rate_tol);
+  MinimumEstimate prev = estimate_minimum(P);
+  if (!prev.ok) return r;
+  MinimumEstimate e = prev;
+  r.refined = true;
+  for (int round = 1; round <= sweep.refine_max_rounds; ++round) {
+    // refine_points rates strictly inside each interval beside the lowest point
+    FlowCurveParams more = sweep;
+    more.rates.clear();
+    const double xk = std::log10(P[e.k].rate);
+    for (const double xn : {std::log10(P[e.k - 1].rate), std::log10(P[e.k + 1].rate)})
+      for (std::int64_t j = 1; j <= sweep.refine_points; ++j)
+        more.rates.push_back(std::pow(10.0, xn + (xk - xn) * double(j) / double(sweep.refine_points + 1)));
+    const auto fc = flow_curve(model, solver, more, root, {}, table);
+    for (const auto& q : fc.points) {
+      P.push_back(q);
+      r.added.push_back(q);
+      r.added_round.push_back(round);
+    }
+    r.cpu_seconds += fc.cpu_seconds;
+    r.wells_total += fc.wells_total;
+    r.rounds = round;
+    sort_by_rate(P);
+    e = estimate_minimum(P);
+    if (!e.ok) break;  // the lowest point is now an end of the grid (cannot happen inside a bracket)
+    const bool resolved = e.h <= std::max(htol, e.w);
+    const bool stable = std::abs(e.x - prev.x) <= std::max(e.dx, htol) &&
+                        std::abs(e.sigma - prev.sigma) <= std::max(e.sigma_err, sweep.refine_sigma_tol * e.sigma);
+    prev = e;
+    if (resolved && stable) {
+      r.converged = true;
+      break;
+    }
+  }
+  r.rate = std::pow(10.0, e.x);
+  r.rate_lo = std::pow(10.0, e.x - e.dx);
+  r.rate_hi = std::pow(10.0, e.x + e.dx);
+  r.rate_err = 0.5 * (r.rate_hi - r.rate_lo);
+  r.sigma = e.sigma;
+  r.sigma_err = e.sigma_err;
+  r.depth = sigma_lowest_rate - e.sigma;
+  r.spacing = e.h;
+  r.flat_width = e.w;
+  return r;
 }
 
 double quasistatic_sigma(const LandscapeParams& lp, double k0, const core::RandomStream& stream, std::int64_t first,

@@ -55,6 +55,36 @@ struct ReentrantMinimum {
   double depth = 0.0;   //!< sigma(lowest rate) - sigma_min
 };
 
+//! The reentrant minimum on a rate grid refined around it (refine_minimum). Estimate: the vertex
+//! of the parabola in x = log10(rate) through the lowest point of the grid and its two
+//! neighbours (the lowest point itself if those three are not convex).
+//!   sigma_err = sqrt(sum_i L_i(x_m)^2 sem_i^2)  (L_i the parabola's weights at the vertex; the
+//!               vertex position does not enter to first order, dsigma/dx = 0 there)
+//!   dx        = max(h / 2, w),  h the larger grid spacing beside the lowest point (resolution),
+//!               w = sqrt(sigma_err / a) the half width over which the parabola a (x - x_m)^2
+//!               stays within sigma_err of its minimum (noise: the curve is flat there)
+//!   rate_lo/hi = 10^(x_m -+ dx), rate_err = (rate_hi - rate_lo) / 2.
+//! A round adds refine_points rates log-spaced on each side of the lowest point (between it and
+//! each neighbour). Converged when h <= max(log10(1 + refine_rate_tol), w) and, since the
+//! previous round, |dx_m| <= max(dx, log10(1 + refine_rate_tol)) and
+//! |dsigma_m| <= max(sigma_err, refine_sigma_tol sigma_m).
+struct RefinedMinimum {
+  ReentrantMinimum coarse;   //!< find_minimum on the given rates alone
+  bool reentrant = false;    //!< as coarse.reentrant
+  bool refined = false;      //!< rounds were run
+  bool converged = false;    //!< the stopping rule was met within refine_max_rounds
+  int rounds = 0;
+  double rate = 0.0, rate_lo = 0.0, rate_hi = 0.0, rate_err = 0.0;
+  double sigma = 0.0, sigma_err = 0.0;
+  double depth = 0.0;        //!< sigma(lowest rate) - sigma
+  double spacing = 0.0;      //!< h, log10 rate
+  double flat_width = 0.0;   //!< w, log10 rate (inf when the three points are not convex)
+  std::vector<FlowCurvePoint> added;  //!< the rates added, in the order computed
+  std::vector<int> added_round;       //!< round of each added rate (1, 2, ...)
+  double cpu_seconds = 0.0;
+  std::int64_t wells_total = 0;
+};
+
 //! Accumulated dwell integrals of one (rate, landscape) task.
 struct SteadyState {
   double time = 0.0, int_sigma = 0.0, int_sigma2 = 0.0;
@@ -73,11 +103,20 @@ SteadyState steady_state(const ModelParams& model, const SolverParams& solver, d
 FlowCurvePoint pool(double rate, const std::vector<SteadyState>& seeds);
 
 //! The whole sweep over rates x seeds, in parallel; `tick` (optional) is called once per task.
+//! `table`: the exact solver's propagator (built here when null).
 FlowCurve flow_curve(const ModelParams& model, const SolverParams& solver, const FlowCurveParams& sweep,
-                     const core::RandomStream& root, const std::function<void()>& tick = {});
+                     const core::RandomStream& root, const std::function<void()>& tick = {},
+                     std::shared_ptr<AgingPropagator> table = nullptr);
 
 LinearFit fit_linear(const FlowCurve& curve, double rate_max);
 ReentrantMinimum find_minimum(const FlowCurve& curve);
+
+//! Locates the minimum of `curve` (the sweep's result) on a rate grid refined around it, with the
+//! same model, solver, seeds and landscapes (see RefinedMinimum). Runs rounds only when the curve
+//! is reentrant and sweep.refine_minimum is set; otherwise returns the coarse estimate.
+RefinedMinimum refine_minimum(const ModelParams& model, const SolverParams& solver, const FlowCurveParams& sweep,
+                              const core::RandomStream& root, const FlowCurve& curve,
+                              std::shared_ptr<AgingPropagator> table = nullptr);
 
 //! Quasi-static (gdot -> 0) mean stress without aging, straight from the well sequence: in
 //! well j the mass follows x* = (2 c_j + k0 X)/(2 + k0), sigma = 2 k0 (X - c_j)/(2 + k0), until

@@ -68,6 +68,11 @@ void FlowCurveParams::validate(const std::string& p) const {
   require(seeds >= 1 && seeds <= 100000, p + "seeds", double(seeds), "must be in [1, 1e5]");
   require(blocks >= 2, p + "blocks", double(blocks), "must be >= 2");
   require(fit_rate_max > 0, p + "fit_rate_max", fit_rate_max, "must be > 0");
+  require(refine_points >= 1 && refine_points <= 100, p + "refine_points", double(refine_points), "must be in [1, 100]");
+  require(refine_rate_tol > 0 && refine_rate_tol < 10, p + "refine_rate_tol", refine_rate_tol, "must be in (0, 10)");
+  require(refine_sigma_tol > 0 && refine_sigma_tol < 1, p + "refine_sigma_tol", refine_sigma_tol, "must be in (0, 1)");
+  require(refine_max_rounds >= 1 && refine_max_rounds <= 100, p + "refine_max_rounds", double(refine_max_rounds),
+          "must be in [1, 100]");
 }
 
 void TraceParams::validate(const std::string& p) const {
@@ -97,6 +102,16 @@ seeds = 4                # independent landscapes per rate (seed i = stream spli
 blocks = 16              # blocks per seed for the standard error of the mean, >= 2
 reference = true         # also compute the curve without aging (aging.kind = none)
 fit_rate_max = 0.1       # fit gdot = C (sigma - sigma_c) to the non-aging points with rate <= this
+# Reentrant minimum: the grid above misses it (it is sharp). When the aging curve is reentrant,
+# rounds add rates around its lowest point (minimum.csv) until the minimum is converged: the grid
+# spacing there is below refine_rate_tol or below the width the noise allows, and the estimate
+# (parabola in log rate through the lowest point and its neighbours) moved less than its error
+# bars (or than refine_sigma_tol in stress) in the last round. Errors in run.json and the plot.
+refine_minimum = true    # refine the rate grid around the reentrant minimum (false: the given rates only)
+refine_points = 2        # rates added per round on each side of the lowest point, in [1, 100]
+refine_rate_tol = 0.01   # target grid spacing at the minimum, relative rate step, in (0, 10)
+refine_sigma_tol = 1e-3  # stress change in a round accepted as converged, relative, in (0, 1)
+refine_max_rounds = 8    # rounds at most, in [1, 100]; run.json says whether the rule was met
 # Solver: exact (event-driven, closed form / integrating factor) | cvode (BDF + roots)
 #         | gsl (adaptive explicit, gsl_stepper) | rk4 | euler (fixed step dt)
 solver = "exact"
@@ -151,6 +166,11 @@ FlowCurveParams flowcurve_from_config(const core::Config& cfg) {
   f.blocks = cfg.get_int("pt.blocks");
   f.reference = cfg.get_bool("pt.reference");
   f.fit_rate_max = cfg.get_double("pt.fit_rate_max");
+  f.refine_minimum = cfg.get_bool("pt.refine_minimum");
+  f.refine_points = cfg.get_int("pt.refine_points");
+  f.refine_rate_tol = cfg.get_double("pt.refine_rate_tol");
+  f.refine_sigma_tol = cfg.get_double("pt.refine_sigma_tol");
+  f.refine_max_rounds = cfg.get_int("pt.refine_max_rounds");
   f.validate();
   return f;
 }

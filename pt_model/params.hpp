@@ -66,6 +66,12 @@ struct FlowCurveParams {
   std::int64_t blocks = 16;     //!< blocks per seed for the standard error of the mean
   bool reference = true;        //!< also compute the curve without aging
   double fit_rate_max = 0.1;    //!< the linear fit gdot = C (sigma - sigma_c) uses rates <= this
+  // Refinement of the rate grid around a reentrant minimum (pt::refine_minimum).
+  bool refine_minimum = true;   //!< refine around the lowest point when the curve is reentrant
+  std::int64_t refine_points = 2;      //!< rates added per round on each side of the lowest point
+  double refine_rate_tol = 0.01;       //!< grid spacing at the minimum to reach (relative rate step)
+  double refine_sigma_tol = 1e-3;      //!< stress change per round accepted as converged (relative)
+  std::int64_t refine_max_rounds = 8;  //!< rounds at most
   void validate(const std::string& prefix = "pt.") const;
 };
 

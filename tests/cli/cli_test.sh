@@ -65,6 +65,24 @@ AGINGSHEAR_PYTHON=/nonexistent/python3 "$bin" aging curve --quiet --out "$tmp/cf
 check "config + set resolved in run.json" grep -q '"tau0": 7.0' "$tmp/cfg/run.json"
 check "config kind used" grep -q '"kind": "log"' "$tmp/cfg/run.json"
 
+# pt flowcurve: the given rates in flowcurve.csv, the rates added around the reentrant minimum in
+# minimum.csv, the refined minimum with its errors in run.json and on the console; the plot draws.
+"$bin" pt flowcurve --out "$tmp/pt" --set pt.wells=300 --set pt.seeds=1 --set pt.rate_points=7 \
+  --set pt.reference=false 2>"$tmp/pt.log"; rc=$?
+check "pt flowcurve exits 0" test "$rc" -eq 0
+check "pt flowcurve.csv has one row per given rate" test "$(wc -l <"$tmp/pt/flowcurve.csv")" -eq 8
+check "pt minimum.csv holds the added rates with their round" bash -c "head -1 '$tmp/pt/minimum.csv' | grep -q ',round\$' && test \$(wc -l <'$tmp/pt/minimum.csv') -gt 4"
+check "pt run.json has the refined minimum with errors" bash -c "grep -q '\"sigma_err\"' '$tmp/pt/run.json' && grep -q '\"rate_err\"' '$tmp/pt/run.json' && grep -q '\"converged\"' '$tmp/pt/run.json'"
+check "pt console line gives the minimum with errors" grep -q "minimum sigma = .* +- .* at gdot = .* +- " "$tmp/pt.log"
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  check "pt flowcurve.png drawn" test -s "$tmp/pt/flowcurve.png"
+fi
+"$bin" pt flowcurve --quiet --no-plot --out "$tmp/pt2" --set pt.wells=100 --set pt.seeds=1 --set pt.rate_points=7 \
+  --set pt.reference=false --set pt.refine_minimum=false 2>/dev/null
+check "pt.refine_minimum = false adds no rates" test ! -e "$tmp/pt2/minimum.csv"
+"$bin" pt flowcurve --out "$tmp/bad7" --set pt.refine_points=0 2>"$tmp/err7"; rc=$?
+check "pt.refine_points = 0 exits 2 naming the key" bash -c "test $rc -eq 2 && grep -q 'pt.refine_points' '$tmp/err7'"
+
 # md shear: trace.csv grows by appending at each checkpoint; the result equals one final write.
 export AGINGSHEAR_PYTHON=/nonexistent/python3  # no plots needed below
 "$bin" md prepare --quiet --out "$tmp/prep" --set md.n=100 2>/dev/null
