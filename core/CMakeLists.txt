@@ -2,6 +2,7 @@ add_library(core
   src/config.cpp
   src/csv.cpp
   src/growing_csv.cpp
+  src/steady_state.cpp
   src/atomic_file.cpp
   src/run_info.cpp
   src/progress.cpp

@@ -105,6 +105,9 @@ class Engine {
     box_.rate = rate;
     drifted_ahead_ = false;
   }
+  //! At most this many threads for this engine's loops (0, the default: core::threads()), e.g.
+  //! 1 for engines that run side by side, one a core. Results do not depend on it.
+  void set_max_threads(int n) { max_threads_ = n < 0 ? 0 : n; }
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   double strain() const { return strain_; }  //!< int gdot dt since construction
@@ -214,6 +217,7 @@ class Engine {
   std::unique_ptr<StepWork, StepWorkDeleter> work_;
 
   StepObservables obs_;
+  int max_threads_ = 0;            //!< set_max_threads (not state)
   std::int64_t stress_step_ = 0;  //!< the step whose stress obs_ holds (not serialised)
 };
 

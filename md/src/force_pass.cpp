@@ -41,7 +41,7 @@ void Engine::begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance
   // With a barostat the next step's scaling needs this step's full stress (the kinetic part
   // included), known only after the gather: that step drifts on its own. The drift ahead saves
   // a barrier but writes six more arrays: on one thread (no barrier to save) it lost 4 %.
-  f.nt = nthreads_for(f.n);
+  f.nt = nthreads_for(f.n, max_threads_);
   f.bounds.resize(static_cast<std::size_t>(f.nt) + 1);
   const std::ptrdiff_t fixed = g_split.load(std::memory_order_relaxed);
   if (balance && fixed < 0 && f.nt > 1) {

@@ -170,7 +170,7 @@ void Engine::run(std::int64_t k, bool need_stress_last) {
   std::int64_t done = 0;
   const auto need = [&](std::int64_t s) { return s == k - 1 && need_stress_last; };
   while (done < k) {
-    const int nt = nthreads_for(p_.size());
+    const int nt = nthreads_for(p_.size(), max_threads_);
     if (nt == 1) {
       Team solo(1);
       step_begin(w, need(done));

@@ -47,11 +47,14 @@ inline constexpr std::size_t kDefaultScatterMin = 8192;
 inline std::atomic<std::size_t> g_scatter_min{kDefaultScatterMin};
 inline std::atomic<std::ptrdiff_t> g_split{-1};  // set_thread_split: < 0 adaptive
 
-inline int nthreads_for(std::size_t n) {
+// max_threads: the engine's own limit (Engine::set_max_threads; 0: core::threads()).
+inline int nthreads_for(std::size_t n, int max_threads = 0) {
 #ifdef _OPENMP
-  return n < kParallelMin ? 1 : std::max(1, core::threads());
+  const int t = max_threads > 0 ? max_threads : std::max(1, core::threads());
+  return n < kParallelMin ? 1 : t;
 #else
   (void)n;
+  (void)max_threads;
   return 1;  // built without OpenMP: every loop on the calling thread
 #endif
 }

@@ -79,7 +79,7 @@ void Engine::build_list(bool sort) {
   std::vector<std::int32_t>& count = w.count;
   count.resize(n);
   const double skin = params_.skin;
-  const int nt = nthreads_for(n);
+  const int nt = nthreads_for(n, max_threads_);
   (void)nt;  // used by the pragmas only
   for (;;) {
     if (w.rows.size() < n * cap) w.rows.resize(n * cap);  // never read before written
