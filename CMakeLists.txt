@@ -63,6 +63,7 @@ endif()
 # ---- the house ---------------------------------------------------------------
 add_subdirectory(core)
 add_subdirectory(aging)
+add_subdirectory(ode)
 add_subdirectory(pt_model)
 add_subdirectory(layer_stack)
 add_subdirectory(md)

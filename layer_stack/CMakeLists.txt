@@ -8,4 +8,4 @@ add_library(layer_stack
 target_include_directories(layer_stack PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(layer_stack
   PUBLIC pt_model aging core Eigen3::Eigen
-  PRIVATE agingshear_warnings)
+  PRIVATE ode agingshear_warnings)

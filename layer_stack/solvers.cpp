@@ -1,4 +1,4 @@
-// layer_stack/solvers.cpp -- CVODE (tier 1's pt::CvodeIntegrator) with the structured O(N)
+// layer_stack/solvers.cpp -- CVODE (the shared ode::CvodeIntegrator) with the structured O(N)
 // Newton solver or the dense reference, and fixed-step implicit Euler.
 #include "layer_stack/solvers.hpp"
 
@@ -7,25 +7,25 @@
 
 #include "core/error.hpp"
 #include "core/validate.hpp"
-#include "pt_model/cvode.hpp"
+#include "ode/cvode.hpp"
 
 namespace layer_stack {
 namespace {
 
-// ---- CVODE through tier 1's wrapper: structured O(N) Newton solves, or dense LU -------------
+// ---- CVODE through the shared wrapper: structured O(N) Newton solves, or dense LU -------------
 //
-// pt::CvodeIntegrator (tier 1) owns every SUNDIALS object and checks every return code. The
-// structured solver plugs the stack's Newton systems into it through Options::linear_solver:
+// ode::CvodeIntegrator owns every SUNDIALS object and checks every return code. The structured
+// solver plugs the stack's Newton systems into it through Options::linear_solver:
 //   setup(t, y, gamma): the diagonal force slopes s at (t, y), J = M^{-1}(diag(s) - k0/N 1 1^T),
 //                       and the O(N) factorisation of A = M - gamma diag(s) + gamma k0/N 1 1^T
-//                       (tier 1 calls it whenever gamma changes, and after each restart);
+//                       (the wrapper calls it whenever gamma changes, and after each restart);
 //   solve(b, x):        (I - gamma J) x = b  <=>  A x = M b.
-// The dense reference hands tier 1 the full N x N Jacobian instead (dense LU, O(N^3) per setup).
+// The dense reference hands the wrapper the full N x N Jacobian instead (dense LU, O(N^3) per setup).
 class Cvode final : public Integrator {
  public:
   Cvode(LayerStack& model, const SolverParams& p, bool structured)
       : Integrator(model), n_(model.size()), m_(model.state_size()) {
-    pt::CvodeIntegrator::Options o;
+    ode::CvodeIntegrator::Options o;
     o.bdf = true;
     o.rtol = p.rtol;
     o.atol = {p.atol};
@@ -35,7 +35,7 @@ class Cvode final : public Integrator {
       o.root_direction[std::size_t(2 * i)] = 1;       // right edge: crossed upward
       o.root_direction[std::size_t(2 * i + 1)] = -1;  // left edge: crossed downward
     }
-    pt::CvodeIntegrator::Jacobian jac;
+    ode::CvodeIntegrator::Jacobian jac;
     if (structured) {
       slopes_.assign(std::size_t(n_), 0.0);
       mr_.assign(std::size_t(n_), 0.0);
@@ -65,7 +65,7 @@ class Cvode final : public Integrator {
     } else {
       jac = [this](double t, const double* y, double* J) { model_.dense_jacobian(t, y, J); };
     }
-    cv_ = std::make_unique<pt::CvodeIntegrator>(
+    cv_ = std::make_unique<ode::CvodeIntegrator>(
         m_, 2 * n_, [this](double t, const double* y, double* yd) { model_.rhs(t, y, yd); },
         [this](double, const double* y, double* g) { model_.edge_roots(y, g); }, std::move(jac), o);
     cv_->reinit(0.0, x_.data());
@@ -74,7 +74,7 @@ class Cvode final : public Integrator {
   void advance_to(double tout) override {
     while (t_ < tout) {
       const auto stop = cv_->advance(tout, t_, x_.data());
-      if (stop != pt::CvodeIntegrator::Stop::root) break;
+      if (stop != ode::CvodeIntegrator::Stop::root) break;
       const auto& found = cv_->roots_found();
       for (int i = 0; i < n_; ++i) {
         const auto& w = model_.layer(i).well();
@@ -100,7 +100,7 @@ class Cvode final : public Integrator {
 
  private:
   int n_, m_;  // layers, state size (n_ or 2 n_ with age states)
-  std::unique_ptr<pt::CvodeIntegrator> cv_;
+  std::unique_ptr<ode::CvodeIntegrator> cv_;
   std::vector<double> slopes_, mr_, dage_, rage_;
   double gamma_ = 0.0;
   PeriodicTridiagonal newton_;

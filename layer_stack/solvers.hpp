@@ -4,9 +4,9 @@
 //
 //   cvode        CVODE BDF with root finding on all 2N edges; the Newton systems
 //                (I - gamma J) z = r  <=>  (M - gamma diag(s) + gamma (k0/N) 1 1^T) z = M r
-//                are solved through pt::CvodeIntegrator's custom linear-solver hook with PeriodicTridiagonal:
-//                O(N) per setup and per solve, no N x N matrix anywhere.
-//   cvode_dense  the same through pt::CvodeIntegrator (dense N x N Jacobian and LU): the
+//                are solved through ode::CvodeIntegrator's custom linear-solver hook with
+//                PeriodicTridiagonal: O(N) per setup and per solve, no N x N matrix anywhere.
+//   cvode_dense  the same through ode::CvodeIntegrator (dense N x N Jacobian and LU): the
 //                reference the structured solver is checked against, O(N^3) per setup.
 //   euler        fixed-step linearly implicit (backward) Euler, exact backward Euler for
 //                parabolic wells:  (M - dt diag(s) + dt (k0/N) 1 1^T) dx = dt f(t + dt, x);

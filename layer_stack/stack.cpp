@@ -258,7 +258,7 @@ k0 = 0.3                 # spring constant per interface, > 0
 delta_min = 0.5          # smallest well width, > 0
 delta_max = 1.5          # largest well width, >= delta_min
 landscape = "parabolic"  # parabolic | cosine
-# Solver: cvode (BDF + roots, O(N) structured Newton solves) | cvode_dense (pt::CvodeIntegrator, dense)
+# Solver: cvode (BDF + roots, O(N) structured Newton solves) | cvode_dense (ode::CvodeIntegrator, dense)
 #         | euler (fixed-step implicit Euler, crossings by interpolation)
 solver = "cvode"
 rtol = 1e-7              # relative tolerance of cvode, in (0, 1)

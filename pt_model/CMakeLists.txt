@@ -3,7 +3,6 @@ add_library(pt_model
   params.cpp
   landscape.cpp
   model.cpp
-  cvode.cpp
   propagator.cpp
   solver.cpp
   drivers.cpp
@@ -11,5 +10,4 @@ add_library(pt_model
 target_include_directories(pt_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pt_model
   PUBLIC aging core
-  PRIVATE GSL::gsl SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared agingshear_warnings)
+  PRIVATE ode GSL::gsl agingshear_warnings)

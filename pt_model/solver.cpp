@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
-#include "pt_model/cvode.hpp"
+#include "ode/cvode.hpp"
 
 namespace pt {
 namespace {
@@ -174,11 +174,11 @@ class CvodeSolver : public StateSolver {
     m_ = &m;
     const int n = m.dimension();
     if (!cv_ || cv_->dimension() != n) {
-      CvodeIntegrator::Options o;
+      ode::CvodeIntegrator::Options o;
       o.rtol = p_.rtol;
       o.atol = {p_.atol};
       o.root_direction = {+1, -1};
-      cv_ = std::make_unique<CvodeIntegrator>(
+      cv_ = std::make_unique<ode::CvodeIntegrator>(
           n, 2, [this](double t, const double* y, double* dy) { m_->rhs(t, y, dy); },
           [this](double, const double* y, double* g) { m_->roots(y, g); },
           [this](double t, const double* y, double* J) { jacobian(t, y, J); }, o);
@@ -197,7 +197,7 @@ class CvodeSolver : public StateSolver {
       if (!std::isfinite(tout)) tout = t + 1e12;
       const auto stop = cv_->advance(tout, t, y_.data());
       check_finite(m, t, cv_->last_step(), "cvode");
-      if (stop == CvodeIntegrator::Stop::root) {
+      if (stop == ode::CvodeIntegrator::Stop::root) {
         const int dir = cv_->roots_found()[0] != 0 ? +1 : -1;
         leave(m, t, dir, obs);
         cv_->reinit(t, y_.data());
@@ -232,7 +232,7 @@ class CvodeSolver : public StateSolver {
   }
   SolverParams p_;
   PtModel* m_ = nullptr;
-  std::unique_ptr<CvodeIntegrator> cv_;
+  std::unique_ptr<ode::CvodeIntegrator> cv_;
 };
 
 // ------------------------------------------------------------------------------- gsl

@@ -12,6 +12,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(aging)
+add_subdirectory(ode)
 foreach(tier pt_model layer_stack md compare)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/CMakeLists.txt)
     add_subdirectory(${tier})

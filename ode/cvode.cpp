@@ -1,5 +1,5 @@
-// pt_model/cvode.cpp -- RAII wrapper of CVODE (SUNDIALS 6.x).
-#include "pt_model/cvode.hpp"
+// ode/cvode.cpp -- RAII wrapper of CVODE (SUNDIALS 6.x).
+#include "ode/cvode.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -13,7 +13,7 @@
 
 #include "core/error.hpp"
 
-namespace pt {
+namespace ode {
 
 struct CvodeCallbacks {
   static CvodeIntegrator* self(void* p) { return static_cast<CvodeIntegrator*>(p); }
@@ -171,7 +171,7 @@ CvodeIntegrator::CvodeIntegrator(int n, int n_roots, Rhs rhs, Roots roots, Jacob
       std::vector<int> dir = opt.root_direction;
       check(CVodeSetRootDirection(mem_, dir.data()), "CVodeSetRootDirection");
     }
-    // A root exactly at the start (the mass sits on the edge it just crossed) is not an event.
+    // A root exactly at the start (the state sits on the surface it just crossed) is not an event.
     check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
   }
   found_.assign(std::size_t(m_), 0);
@@ -249,4 +249,4 @@ double CvodeIntegrator::last_step() const {
   return h;
 }
 
-}  // namespace pt
+}  // namespace ode

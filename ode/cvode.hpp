@@ -1,15 +1,16 @@
-// pt_model/cvode.hpp -- a generic RAII wrapper of SUNDIALS CVODE for y' = f(t, y) with roots.
+// ode/cvode.hpp -- a generic RAII wrapper of SUNDIALS CVODE for y' = f(t, y) with roots.
 //
 // Solves an N-dimensional system dy/dt = f(t, y) with BDF (stiff) or Adams, a dense direct
 // linear solver with a user Jacobian (or CVODE's difference quotients) or a caller-supplied
-// structured linear solver (Options::linear_solver, e.g. O(N) for tier 2), and M root functions
-// g_i(t, y) located to rounding by CVODE's root finder. advance() stops at tout or at the first
-// root; the caller handles the event (for the PT model: enter the next well) and calls reinit()
-// so the integrator restarts from the discontinuity instead of stepping over it.
+// structured linear solver (Options::linear_solver, e.g. an O(N) banded solve), and M root
+// functions g_i(t, y) located to rounding by CVODE's root finder. advance() stops at tout or at
+// the first root; the caller handles the event (typically a jump of f) and calls reinit() so the
+// integrator restarts from the discontinuity instead of stepping over it. It knows nothing of
+// the system it integrates: f, g, the Jacobian and the linear solver are the caller's.
 //
 // Every SUNDIALS return code is checked: a failure throws core::Error naming the function,
 // the code, CVODE's own message, t and the step size. Exceptions thrown inside the callbacks
-// are carried across the C code and rethrown. Usable for tier 2 (N interfaces, 2N roots).
+// are carried across the C code and rethrown.
 #pragma once
 
 #include <exception>
@@ -17,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace pt {
+namespace ode {
 
 class CvodeIntegrator {
  public:
@@ -101,4 +102,4 @@ class CvodeIntegrator {
   long steps_acc_ = 0, rhs_acc_ = 0;  // counters of the runs before the last reinit
 };
 
-}  // namespace pt
+}  // namespace ode
