@@ -4,7 +4,10 @@ add_library(layer_stack
   stack.cpp
   solvers.cpp
   band.cpp
-  drivers.cpp)
+  run.cpp
+  flowcurve.cpp
+  stop.cpp
+  config.cpp)
 target_include_directories(layer_stack PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(layer_stack
   PUBLIC pt_model aging core Eigen3::Eigen

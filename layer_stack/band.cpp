@@ -1,4 +1,4 @@
-// layer_stack/band.cpp -- longest periodic run of sliding layers.
+// layer_stack/band.cpp -- longest periodic run of sliding layers; slip-rate profiles.
 #include "layer_stack/band.hpp"
 
 #include <algorithm>
@@ -57,6 +57,12 @@ Band detect_band(const std::vector<double>& r, double threshold, double floor) {
   if (c >= double(n)) c -= double(n);
   b.centre = c;
   return b;
+}
+
+std::vector<double> slip_rates(const std::vector<double>& x1, const std::vector<double>& x0, double dt, int n) {
+  std::vector<double> r(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < r.size(); ++i) r[i] = (x1[i] - x0[i]) / dt;
+  return r;
 }
 
 }  // namespace layer_stack

@@ -25,4 +25,8 @@ struct Band {
 //! Detects the band of the profile `rates` (see the header).
 Band detect_band(const std::vector<double>& rates, double threshold, double floor = 0.0);
 
+//! The slip-rate profile between two states dt apart: r_i = (x1_i - x0_i) / dt for the n layers
+//! (the first n components of a state; the ages follow with age states).
+std::vector<double> slip_rates(const std::vector<double>& x1, const std::vector<double>& x0, double dt, int n);
+
 }  // namespace layer_stack

@@ -175,9 +175,9 @@ class LayerStack {
   std::int64_t crossings_ = 0;
 };
 
-//! The documented default configuration of the stack tools ([stack] plus [aging]).
+//! The documented default configuration of the stack tools ([stack] plus [aging]); config.cpp.
 std::string default_toml();
-//! Builds and validates the stack parameters from [stack] and [aging].
+//! Builds and validates the stack parameters from [stack] and [aging] (config.cpp, with the drivers' keys).
 StackParams stack_from_config(const core::Config& cfg);
 
 }  // namespace layer_stack
