@@ -1,4 +1,5 @@
 add_library(core
+  src/block_stats.cpp
   src/config.cpp
   src/csv.cpp
   src/growing_csv.cpp

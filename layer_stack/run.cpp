@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/block_stats.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
 #include "core/validate.hpp"
@@ -22,30 +23,6 @@ double largest_drop(const std::vector<double>& s) {
 }
 
 }  // namespace
-
-void sample_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem) {
-  mean = std = sem = 0.0;
-  const std::size_t n = v.size();
-  if (n == 0) return;
-  double s = 0.0, s2 = 0.0;
-  for (double x : v) s += x;
-  mean = s / double(n);
-  for (double x : v) s2 += (x - mean) * (x - mean);
-  std = std::sqrt(s2 / double(n));
-  const std::size_t b = std::min<std::size_t>(std::size_t(std::max(blocks, 2)), n);
-  const std::size_t per = n / b;
-  if (per == 0 || b < 2) return;
-  std::vector<double> bm(b, 0.0);
-  for (std::size_t k = 0; k < b; ++k) {
-    for (std::size_t i = k * per; i < (k + 1) * per; ++i) bm[k] += v[i];
-    bm[k] /= double(per);
-  }
-  double m = 0.0, q = 0.0;
-  for (double x : bm) m += x;
-  m /= double(b);
-  for (double x : bm) q += (x - m) * (x - m);
-  sem = std::sqrt(q / double(b - 1) / double(b));
-}
 
 RunResult run_stack(const StackParams& sp, const SolverParams& solver, const RunParams& p,
                     const core::RandomStream& root) {
@@ -115,7 +92,10 @@ RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
     res.window_sliding /= double(used);
     res.window_clusters /= double(used);
   }
-  sample_statistics(res.sigma, p.blocks, res.sigma_mean, res.sigma_std, res.sigma_sem);
+  const auto st = core::sample_stats(res.sigma, p.blocks);
+  res.sigma_mean = st.mean;
+  res.sigma_std = st.std;
+  res.sigma_sem = st.sem;
   res.drop_max = largest_drop(res.sigma);
   res.crossings = model.crossings() - cross0;
   res.crossings_total = model.crossings() - crossings_before;

@@ -1,7 +1,8 @@
 // layer_stack/run.hpp -- the stack driven at one rate, and what is measured.
 //
 // Observables after a transient, at imposed rate gdot (per layer):
-//   sigma_mean, sigma_std = sqrt(<sigma^2> - <sigma>^2), sigma_sem (block means)   from samples
+//   sigma_mean, sigma_std = sqrt(<sigma^2> - <sigma>^2), sigma_sem (`blocks` block means)
+//                                          from samples (core::sample_stats)
 //   slip-rate profile r_i = (x_i(t2) - x_i(t1)) / (t2 - t1)  per frame and over the whole run
 //   band (band.hpp) per window of frames and for the whole run.
 #pragma once
@@ -57,7 +58,5 @@ RunResult run_stack(const StackParams& stack, const SolverParams& solver, const 
 //! skips p.transient_strain, then measures over p.strain.
 RunResult continue_run(Integrator& integ, const RunParams& p);
 
-//! Mean, std and block-mean sem of samples.
-void sample_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem);
 
 }  // namespace layer_stack

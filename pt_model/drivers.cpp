@@ -6,6 +6,7 @@
 #include <ctime>
 #include <limits>
 
+#include "core/block_stats.hpp"
 #include "core/error.hpp"
 #include "core/threads.hpp"
 #include "core/validate.hpp"
@@ -77,17 +78,15 @@ FlowCurvePoint pool(double rate, const std::vector<SteadyState>& seeds) {
   p.sigma_std = std::sqrt(std::max(0.0, I2 / p.time - p.sigma_mean * p.sigma_mean));
   p.dwell_mean = p.time / double(p.wells);
   p.sigma_exit_mean = exit_sum / double(p.wells);
-  double w = 0, v = 0;
-  std::size_t nb = 0;
+  // sem from the time-weighted means of every seed's blocks (those that saw time)
+  std::vector<double> means, weights;
   for (const auto& s : seeds)
     for (std::size_t b = 0; b < s.block_time.size(); ++b) {
       if (!(s.block_time[b] > 0)) continue;
-      const double mb = s.block_sigma[b] / s.block_time[b];
-      w += s.block_time[b];
-      v += s.block_time[b] * (mb - p.sigma_mean) * (mb - p.sigma_mean);
-      ++nb;
+      means.push_back(s.block_sigma[b] / s.block_time[b]);
+      weights.push_back(s.block_time[b]);
     }
-  p.sigma_sem = nb > 1 ? std::sqrt(v / w / double(nb - 1)) : std::numeric_limits<double>::quiet_NaN();
+  p.sigma_sem = core::block_sem(means, weights, p.sigma_mean);
   return p;
 }
 

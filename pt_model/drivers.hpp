@@ -3,8 +3,8 @@
 // Steady state at rate gdot: after `transient_wells` wells, time averages over `wells` wells
 //   sigma_mean = sum int sigma dt / sum dt,   sigma_std = sqrt(<sigma^2> - <sigma>^2)  (the paper's dsigma)
 // on each of `seeds` landscapes (seed i: root.split(i), the same landscape for every rate);
-// sigma_sem from block means (blocks of wells, time-weighted), so correlated samples do not
-// shrink it. Tasks (rate, seed) run through core::parallel_for; each task's numbers depend
+// sigma_sem from block means (blocks of wells, time-weighted: core::block_sem), so correlated
+// samples do not shrink it. Tasks (rate, seed) run through core::parallel_for; each task's numbers depend
 // only on its own stream, so 1 and 2 threads give identical results.
 #pragma once
 
