@@ -1,4 +1,5 @@
-// layer_stack/band.cpp -- longest periodic run of sliding layers; slip-rate profiles.
+// layer_stack/band.cpp -- longest periodic run of sliding layers; slip-rate profiles; the band
+// measured through a run.
 #include "layer_stack/band.hpp"
 
 #include <algorithm>
@@ -63,6 +64,40 @@ std::vector<double> slip_rates(const std::vector<double>& x1, const std::vector<
   std::vector<double> r(static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < r.size(); ++i) r[i] = (x1[i] - x0[i]) / dt;
   return r;
+}
+
+BandMeter::BandMeter(int window, double threshold, double floor, bool keep_profiles)
+    : window_(window), threshold_(threshold), floor_(floor), keep_(keep_profiles) {}
+
+void BandMeter::on_frame(const Frame& f) {
+  recent_.push_back(f.rates);
+  if (int(recent_.size()) > window_) recent_.erase(recent_.begin());
+  std::vector<double> avg(f.rates.size(), 0.0);
+  for (const auto& w : recent_)
+    for (std::size_t i = 0; i < avg.size(); ++i) avg[i] += w[i] / double(recent_.size());
+  frame_bands.push_back(detect_band(avg, threshold_, floor_));
+  frame_t.push_back(f.t);
+  if (keep_) profiles.push_back(f.rates);
+}
+
+BandMeter::Average BandMeter::average() const {
+  Average a;
+  std::size_t used = 0;
+  for (std::size_t f = std::size_t(window_) - 1; f < frame_bands.size(); ++f) {
+    const auto& b = frame_bands[f];
+    a.width += b.width;
+    a.rate += b.rate;
+    a.sliding += b.sliding;
+    a.clusters += b.clusters;
+    ++used;
+  }
+  if (used > 0) {
+    a.width /= double(used);
+    a.rate /= double(used);
+    a.sliding /= double(used);
+    a.clusters /= double(used);
+  }
+  return a;
 }
 
 }  // namespace layer_stack

@@ -11,6 +11,8 @@
 
 #include <vector>
 
+#include "layer_stack/observer.hpp"
+
 namespace layer_stack {
 
 struct Band {
@@ -28,5 +30,31 @@ Band detect_band(const std::vector<double>& rates, double threshold, double floo
 //! The slip-rate profile between two states dt apart: r_i = (x1_i - x0_i) / dt for the n layers
 //! (the first n components of a state; the ages follow with age states).
 std::vector<double> slip_rates(const std::vector<double>& x1, const std::vector<double>& x0, double dt, int n);
+
+//! The band measurement of a run, as an observer (Integrator::run): at every frame, the band of
+//! the mean profile of the last `window` frames (detect_band with `threshold` and `floor`), kept
+//! with the frame's end time and, with keep_profiles, the frame's own profile.
+class BandMeter : public Observer {
+ public:
+  BandMeter(int window, double threshold, double floor, bool keep_profiles);
+  void on_frame(const Frame& f) override;
+
+  std::vector<double> frame_t;                //!< frame ends
+  std::vector<Band> frame_bands;              //!< per frame: band of the last `window` frames
+  std::vector<std::vector<double>> profiles;  //!< per frame: its slip rates (with keep_profiles)
+
+  //! Width, rate, sliding and clusters averaged over the frames whose window is full: the band
+  //! as it is at each moment, even when it moves.
+  struct Average {
+    double width = 0.0, rate = 0.0, sliding = 0.0, clusters = 0.0;
+  };
+  Average average() const;
+
+ private:
+  int window_;
+  double threshold_, floor_;
+  bool keep_;
+  std::vector<std::vector<double>> recent_;  // the last `window` profiles
+};
 
 }  // namespace layer_stack

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/block_stats.hpp"
 #include "core/error.hpp"
@@ -21,6 +22,20 @@ double largest_drop(const std::vector<double>& s) {
   }
   return best;
 }
+
+// The observer of a run: the stress samples, and the band (BandMeter) frame by frame.
+struct StressAndBand : Observer {
+  StressAndBand(const LayerStack& m, BandMeter b) : model(m), band(std::move(b)) {}
+  const LayerStack& model;
+  BandMeter band;
+  std::vector<double> t, sigma;
+  void on_frame(const Frame& f) override { band.on_frame(f); }
+  void on_sample(const Sample& s) override {
+    t.push_back(s.t);
+    sigma.push_back(model.sigma(s.t, s.x.data()));
+    if (core::stop_requested()) throw core::Error("stack run: interrupted");
+  }
+};
 
 }  // namespace
 
@@ -47,51 +62,27 @@ RunResult continue_run(Integrator& integ_ref, const RunParams& p) {
   const double t0 = start + p.transient_strain / p.rate, t1 = t0 + p.strain / p.rate;
   integ->advance_to(t0);
   const std::int64_t cross0 = model.crossings();
-  // merged output times: samples and frame ends
-  const int ns = p.samples, nf = p.frames;
-  std::vector<double> x_frame = integ->x(), x_start = integ->x();
-  const double dfr = (t1 - t0) / nf;
-  std::vector<std::vector<double>> window;  // last band_window frame profiles
-  int next_frame = 1;
-  for (int k = 0; k < ns; ++k) {
-    const double ts = t0 + (t1 - t0) * double(k + 1) / double(ns);
-    while (next_frame <= nf && t0 + dfr * next_frame <= ts * (1 + 1e-15)) {
-      const double tf = next_frame == nf ? t1 : t0 + dfr * next_frame;
-      integ->advance_to(tf);
-      auto r = slip_rates(integ->x(), x_frame, dfr, model.size());
-      x_frame = integ->x();
-      window.push_back(r);
-      if (int(window.size()) > p.band_window) window.erase(window.begin());
-      std::vector<double> avg(r.size(), 0.0);
-      for (const auto& w : window)
-        for (std::size_t i = 0; i < avg.size(); ++i) avg[i] += w[i] / double(window.size());
-      res.frame_bands.push_back(detect_band(avg, p.band_threshold, p.band_threshold * p.rate));
-      res.frame_t.push_back(tf);
-      if (p.keep_profile) res.profile.push_back(std::move(r));
-      ++next_frame;
-    }
-    integ->advance_to(ts);
-    res.t.push_back(ts);
-    res.sigma.push_back(model.sigma(ts, integ->x().data()));
-    if (core::stop_requested()) throw core::Error("stack run: interrupted");
-  }
+  const std::vector<double> x_start = integ->x();
+  RunLimits lim;
+  lim.start = t0;
+  lim.span = t1 - t0;
+  lim.samples = p.samples;
+  lim.frames = p.frames;
+  lim.end = t1;
+  StressAndBand obs(model, BandMeter(p.band_window, p.band_threshold, p.band_threshold * p.rate, p.keep_profile));
+  integ->run(lim, obs);
+  const auto w = obs.band.average();
+  res.window_width = w.width;
+  res.window_rate = w.rate;
+  res.window_sliding = w.sliding;
+  res.window_clusters = w.clusters;
+  res.t = std::move(obs.t);
+  res.sigma = std::move(obs.sigma);
+  res.frame_t = std::move(obs.band.frame_t);
+  res.frame_bands = std::move(obs.band.frame_bands);
+  res.profile = std::move(obs.band.profiles);
   res.mean_profile = slip_rates(integ->x(), x_start, t1 - t0, model.size());
   res.band = detect_band(res.mean_profile, p.band_threshold, p.band_threshold * p.rate);
-  std::size_t used = 0;
-  for (std::size_t f = std::size_t(p.band_window) - 1; f < res.frame_bands.size(); ++f) {
-    const auto& b = res.frame_bands[f];
-    res.window_width += b.width;
-    res.window_rate += b.rate;
-    res.window_sliding += b.sliding;
-    res.window_clusters += b.clusters;
-    ++used;
-  }
-  if (used > 0) {
-    res.window_width /= double(used);
-    res.window_rate /= double(used);
-    res.window_sliding /= double(used);
-    res.window_clusters /= double(used);
-  }
   const auto st = core::sample_stats(res.sigma, p.blocks);
   res.sigma_mean = st.mean;
   res.sigma_std = st.std;

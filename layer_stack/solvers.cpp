@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/validate.hpp"
+#include "layer_stack/band.hpp"
 #include "ode/cvode.hpp"
 
 namespace layer_stack {
@@ -202,6 +203,32 @@ void SolverParams::validate(const std::string& p) const {
   core::require(rtol > 0 && rtol < 1, p + "rtol", rtol, "must be in (0, 1)");
   core::require(atol > 0 && std::isfinite(atol), p + "atol", atol, "must be > 0");
   core::require(dt > 0 && std::isfinite(dt), p + "dt", dt, "must be > 0");
+}
+
+void Integrator::run(const RunLimits& lim, Observer& obs) {
+  observer_ = &obs;
+  struct Detach {  // the observer receives the crossings of this run only, even if it throws
+    Observer*& slot;
+    ~Detach() { slot = nullptr; }
+  } detach{observer_};
+  const int n = model_.size();
+  const bool exact_end = !std::isnan(lim.end);
+  const double dfr = lim.span / lim.frames;
+  std::vector<double> x_frame = x_;
+  int next_frame = 1;
+  for (int k = 0; k < lim.samples; ++k) {
+    const double ts = lim.start + lim.span * double(k + 1) / double(lim.samples);
+    while (next_frame <= lim.frames && lim.start + dfr * next_frame <= ts * (1 + 1e-15)) {
+      const double tf = exact_end && next_frame == lim.frames ? lim.end : lim.start + dfr * next_frame;
+      advance_to(tf);
+      const auto rates = slip_rates(x_, x_frame, dfr, n);
+      x_frame = x_;
+      obs.on_frame(Frame{tf, rates});
+      ++next_frame;
+    }
+    advance_to(ts);
+    obs.on_sample(Sample{ts, x_});
+  }
 }
 
 std::unique_ptr<Integrator> make_integrator(LayerStack& model, const SolverParams& params) {

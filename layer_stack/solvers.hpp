@@ -17,11 +17,11 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "layer_stack/observer.hpp"
 #include "layer_stack/stack.hpp"
 
 namespace layer_stack {
@@ -48,7 +48,8 @@ struct SolverStats {
 class Integrator {
  public:
   virtual ~Integrator() = default;
-  //! Advances to tout, handling every crossing on the way (each reported to on_cross).
+  //! Advances to tout, handling every crossing on the way (each reported to the observer of a
+  //! run in progress).
   virtual void advance_to(double tout) = 0;
   //! Restarts from the current state after an external change of the model (drive, clocks).
   virtual void restart() = 0;
@@ -57,18 +58,24 @@ class Integrator {
   double t() const { return t_; }
   const std::vector<double>& x() const { return x_; }
   LayerStack& model() { return model_; }
-  //! Called at every crossing, after the model has entered the new well.
-  std::function<void(const Crossing&)> on_cross;
+
+  //! Advances from the current state through the frames and samples of `limits`, handing each
+  //! frame (the slip rates since the last frame, or since the start), each sample and every
+  //! crossing on the way to `observer`.
+  void run(const RunLimits& limits, Observer& observer);
 
  protected:
   explicit Integrator(LayerStack& model) : model_(model), x_(model.initial_state()) {}
-  //! Reports one crossing to on_cross.
+  //! Reports one crossing, after the model has entered the new well, to the observer of a run.
   void report(int layer, int direction, double tc) {
-    if (on_cross) on_cross(Crossing{layer, direction, tc});
+    if (observer_) observer_->on_crossing(Crossing{layer, direction, tc, model_.sigma(tc, x_.data())});
   }
   LayerStack& model_;
   double t_ = 0.0;
   std::vector<double> x_;
+
+ private:
+  Observer* observer_ = nullptr;  // during run()
 };
 
 //! The integrator selected by `params` for `model`, starting at t = 0 from its initial state.

@@ -77,11 +77,12 @@ struct StackParams {
   void validate(const std::string& prefix = "stack.") const;
 };
 
-//! One well crossing: layer, direction (+1 forward), time.
+//! One well crossing: layer, direction (+1 forward), time, and the stress just after it.
 struct Crossing {
   int layer = 0;
   int direction = 1;
   double t = 0.0;
+  double sigma = 0.0;
 };
 
 class LayerStack {

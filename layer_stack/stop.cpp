@@ -19,6 +19,32 @@ struct Hit {
   double sigma;
 };
 
+// The observer of the wait after the stop: per sample (times since the stop) the stress, the
+// largest slip rate and the static margin; per frame the slip rates; every crossing.
+struct AfterTheStop : Observer {
+  AfterTheStop(const LayerStack& m, StopResult& r) : model(m), res(r), ts(r.t_stop), v(std::size_t(m.size())) {}
+  const LayerStack& model;
+  StopResult& res;
+  double ts;
+  std::vector<Hit> hits;
+  std::vector<double> v;
+  void on_crossing(const Crossing& c) override { hits.push_back({c.t - ts, c.layer, c.sigma}); }
+  void on_frame(const Frame& f) override {
+    res.profile.push_back(f.rates);
+    res.frame_t.push_back(f.t - ts);
+  }
+  void on_sample(const Sample& s) override {
+    res.t.push_back(s.t - ts);
+    res.sigma.push_back(model.sigma(s.t, s.x.data()));
+    model.velocity(s.t, s.x.data(), v.data());
+    double vmax = 0.0;
+    for (double vi : v) vmax = std::max(vmax, std::abs(vi));
+    res.max_rate.push_back(vmax);
+    res.margin.push_back(static_margin(model, s.t));
+    if (core::stop_requested()) throw core::Error("stack stop: interrupted");
+  }
+};
+
 // The aftershocks of a stop run: every monotone descent of the sampled stress after res.t_rest by
 // more than min_drop, with the largest slip rate in it and the crossings (hits) it contains.
 std::vector<SlipEvent> stress_drops(const StopResult& res, const std::vector<Hit>& hits, double min_drop) {
@@ -97,34 +123,14 @@ StopResult stop_protocol(const StackParams& sp, const SolverParams& solver, cons
   model.set_rate(ts, 0.0);
   if (freeze) model.freeze_aging(ts);
   integ->restart();
-  std::vector<Hit> hits;
-  integ->on_cross = [&](const Crossing& c) {
-    hits.push_back({c.t - ts, c.layer, model.sigma(c.t, integ->x().data())});
-  };
-  std::vector<double> xf = integ->x();
-  std::vector<double> v(static_cast<std::size_t>(model.size()));
-  const double dfr = p.wait / p.frames;
-  int next_frame = 1;
-  for (int k = 0; k < p.samples; ++k) {
-    const double tk = ts + p.wait * double(k + 1) / double(p.samples);
-    while (next_frame <= p.frames && ts + dfr * next_frame <= tk * (1 + 1e-15)) {
-      const double tf = ts + dfr * next_frame;
-      integ->advance_to(tf);
-      res.profile.push_back(slip_rates(integ->x(), xf, dfr, model.size()));
-      res.frame_t.push_back(tf - ts);
-      xf = integ->x();
-      ++next_frame;
-    }
-    integ->advance_to(tk);
-    res.t.push_back(tk - ts);
-    res.sigma.push_back(model.sigma(tk, integ->x().data()));
-    model.velocity(tk, integ->x().data(), v.data());
-    double vmax = 0.0;
-    for (double vi : v) vmax = std::max(vmax, std::abs(vi));
-    res.max_rate.push_back(vmax);
-    res.margin.push_back(static_margin(model, tk));
-    if (core::stop_requested()) throw core::Error("stack stop: interrupted");
-  }
+  RunLimits lim;
+  lim.start = ts;
+  lim.span = p.wait;
+  lim.samples = p.samples;
+  lim.frames = p.frames;
+  AfterTheStop obs(model, res);
+  integ->run(lim, obs);
+  const std::vector<Hit>& hits = obs.hits;
   // The relaxation runs out the drive's motion; it ends at the first sample at rest: every slip
   // rate below rest_rate and the stack statically stable (margin > 1: the equilibrium of the
   // current wells and depths holds every layer inside its well). With frozen clocks G, the wells
