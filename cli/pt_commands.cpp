@@ -2,13 +2,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 
 #include "cli/commands.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
-#include "core/plot.hpp"
+#include "core/format.hpp"
 #include "core/progress.hpp"
 #include "core/run_info.hpp"
 #include "core/threads.hpp"
@@ -19,21 +18,7 @@
 namespace cli {
 namespace {
 
-std::string fmt(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-std::string fmt4(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-std::string fmt2(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.2g", v);
-  return b;
-}
+using core::format_short;
 
 const std::vector<std::string> kFlowColumns = {"rate", "sigma_mean", "sigma_std", "sigma_sem", "dwell_mean", "wells",
                                                "sigma_exit_mean", "sigma_exit_max", "time", "steps", "cpu_seconds"};
@@ -93,19 +78,21 @@ nlohmann::json refined_json(const pt::RefinedMinimum& m, const pt::FlowCurvePara
   j["criterion"] =
       "vertex of the parabola in log10 rate through the lowest point and its neighbours; sigma_err from their "
       "sigma_sem; log-rate error max(h/2, sqrt(sigma_err/a)); converged when the spacing h <= max(log10(1 + " +
-      fmt(sweep.refine_rate_tol) + "), sqrt(sigma_err/a)) and the last round moved the estimate less than its "
-      "errors (or sigma by < " + fmt(sweep.refine_sigma_tol) + " relative)";
+      format_short(sweep.refine_rate_tol, 6) +
+      "), sqrt(sigma_err/a)) and the last round moved the estimate less than its errors (or sigma by < " +
+      format_short(sweep.refine_sigma_tol, 6) + " relative)";
   j["cpu_seconds"] = m.cpu_seconds;
   return j;
 }
 
 void run_flowcurve(const RunOptions& opt) {
-  auto cfg = resolve_config(pt::default_toml(), opt);
-  core::RunInfo info("pt flowcurve", cfg, opt.seed, core::threads());
+  RunContext run("pt flowcurve", pt::default_toml(), opt);
+  const core::Config& cfg = run.cfg;
+  auto& info = run.info;
   const auto model = pt::model_from_config(cfg);
   const auto solver = pt::solver_from_config(cfg);
   const auto sweep = pt::flowcurve_from_config(cfg);
-  const std::filesystem::path out = opt.out;
+  const std::filesystem::path& out = run.out;
   const core::RandomStream root(opt.seed);
   const bool aged = !model.aging.is_constant();
   const bool reference = sweep.reference && aged;
@@ -152,37 +139,38 @@ void run_flowcurve(const RunOptions& opt) {
                                    fc.aging_kind};
   if (fit.ok) {
     args.push_back("--fit");
-    args.push_back(fmt(fit.sigma_c));
-    args.push_back(fmt(fit.C));
+    args.push_back(format_short(fit.sigma_c, 6));
+    args.push_back(format_short(fit.C, 6));
   }
   if (mn.reentrant) {
     args.push_back("--minimum");
     args.push_back(mn.refined ? (out / "minimum.csv").string() : std::string("-"));
-    for (double v : {mn.rate, mn.rate_lo, mn.rate_hi, mn.sigma, mn.sigma_err}) args.push_back(fmt(v));
+    for (double v : {mn.rate, mn.rate_lo, mn.rate_hi, mn.sigma, mn.sigma_err}) args.push_back(format_short(v, 6));
     args.push_back(mn.refined ? (mn.converged ? "converged" : "not-converged") : "coarse");
   }
-  core::plot("pt_flowcurve.py", args);
-  info.write(out);
-  core::info("pt flowcurve: wrote " + (out / "flowcurve.csv").string() +
+  run.plot("pt_flowcurve.py", args);
+  run.finish("pt flowcurve: wrote " + run.file("flowcurve.csv").string() +
              (reference ? " and flowcurve_noaging.csv" : std::string()));
   if (fit.ok)
-    core::info("pt flowcurve: without aging gdot = C (sigma - sigma_c), sigma_c = " + fmt(fit.sigma_c) + ", C = " +
-               fmt(fit.C) + " (r2 = " + fmt(fit.r2) + ", " + std::to_string(fit.points) + " rates <= " +
-               fmt(sweep.fit_rate_max) + ")");
+    core::info("pt flowcurve: without aging gdot = C (sigma - sigma_c), sigma_c = " + format_short(fit.sigma_c, 6) +
+               ", C = " + format_short(fit.C, 6) + " (r2 = " + format_short(fit.r2, 6) + ", " +
+               std::to_string(fit.points) + " rates <= " + format_short(sweep.fit_rate_max, 6) + ")");
   if (mn.reentrant && mn.refined)
-    core::info("pt flowcurve: reentrant, minimum sigma = " + fmt4(mn.sigma) + " +- " + fmt2(mn.sigma_err) +
-               " at gdot = " + fmt4(mn.rate) + " +- " + fmt2(mn.rate_err) + " (" + fmt4(mn.rate_lo) + " .. " +
-               fmt4(mn.rate_hi) + "), depth " + fmt4(mn.depth) + "; " +
-               (mn.converged ? "converged" : "NOT converged") + " in " + std::to_string(mn.rounds) + " rounds, " +
-               std::to_string(mn.added.size()) + " rates added (minimum.csv, " + fmt2(refine_wall) +
-               " s); the given rates alone: " + fmt4(mn.coarse.sigma) + " at " + fmt4(mn.coarse.rate));
+    core::info("pt flowcurve: reentrant, minimum sigma = " + format_short(mn.sigma) + " +- " +
+               format_short(mn.sigma_err, 2) + " at gdot = " + format_short(mn.rate) + " +- " +
+               format_short(mn.rate_err, 2) + " (" + format_short(mn.rate_lo) + " .. " + format_short(mn.rate_hi) +
+               "), depth " + format_short(mn.depth) + "; " + (mn.converged ? "converged" : "NOT converged") +
+               " in " + std::to_string(mn.rounds) + " rounds, " + std::to_string(mn.added.size()) +
+               " rates added (minimum.csv, " + format_short(refine_wall, 2) + " s); the given rates alone: " +
+               format_short(mn.coarse.sigma) + " at " + format_short(mn.coarse.rate));
   else if (mn.reentrant)
-    core::info("pt flowcurve: reentrant, minimum sigma = " + fmt(mn.sigma) + " at gdot = " + fmt(mn.rate) +
-               ", depth " + fmt(mn.depth) + " (on the given rates only: pt.refine_minimum = false)");
+    core::info("pt flowcurve: reentrant, minimum sigma = " + format_short(mn.sigma, 6) + " at gdot = " +
+               format_short(mn.rate, 6) + ", depth " + format_short(mn.depth, 6) +
+               " (on the given rates only: pt.refine_minimum = false)");
   else
-    core::info("pt flowcurve: not reentrant (lowest sigma at gdot = " + fmt(mn.rate) + ")");
-  core::info("pt flowcurve: " + fmt(wells) + " wells in " + fmt(cpu) + " CPU s (" + fmt(wells / std::max(cpu, 1e-9)) +
-             " wells/s, solver " + pt::to_string(solver.kind) + ")");
+    core::info("pt flowcurve: not reentrant (lowest sigma at gdot = " + format_short(mn.rate, 6) + ")");
+  core::info("pt flowcurve: " + format_short(wells, 6) + " wells in " + format_short(cpu, 6) + " CPU s (" +
+             format_short(wells / std::max(cpu, 1e-9), 6) + " wells/s, solver " + pt::to_string(solver.kind) + ")");
 }
 
 void write_trace(const std::filesystem::path& path, const std::vector<pt::Sample>& s) {
@@ -192,12 +180,12 @@ void write_trace(const std::filesystem::path& path, const std::vector<pt::Sample
 }
 
 void run_trace(const RunOptions& opt) {
-  auto cfg = resolve_config(pt::default_toml(), opt);
-  core::RunInfo info("pt trace", cfg, opt.seed, core::threads());
+  RunContext run("pt trace", pt::default_toml(), opt);
+  const core::Config& cfg = run.cfg;
   const auto model = pt::model_from_config(cfg);
   const auto solver = pt::solver_from_config(cfg);
   const auto tp = pt::trace_from_config(cfg);
-  const std::filesystem::path out = opt.out;
+  const std::filesystem::path& out = run.out;
   const core::RandomStream land = core::RandomStream(opt.seed).split(0);
   auto plain = model;
   plain.aging.law = aging::Constant{1.0};
@@ -214,16 +202,15 @@ void run_trace(const RunOptions& opt) {
       const std::string name = "trace_" + std::to_string(r) + (a == 0 ? "_aging" : "_noaging") + ".csv";
       write_trace(out / name, traces[2 * r + std::size_t(a)]);
       args.push_back((out / name).string());
-      args.push_back(fmt(tp.rates[r]));
+      args.push_back(format_short(tp.rates[r], 6));
       args.push_back(a == 0 ? "aging" : "none");
       files.push_back({{"file", name}, {"rate", tp.rates[r]}, {"aging", a == 0}});
     }
   }
   write_trace(out / "trace.csv", traces[0]);
-  info.result("traces", files);
-  core::plot("pt_trace.py", args);
-  info.write(out);
-  core::info("pt trace: wrote " + (out / "trace.csv").string() + " and " + std::to_string(2 * n) + " traces");
+  run.info.result("traces", files);
+  run.plot("pt_trace.py", args);
+  run.finish("pt trace: wrote " + run.file("trace.csv").string() + " and " + std::to_string(2 * n) + " traces");
 }
 
 std::string workprecision_defaults() {
@@ -244,8 +231,9 @@ map_wells = 20
 }
 
 void run_workprecision(const RunOptions& opt) {
-  auto cfg = resolve_config(workprecision_defaults(), opt);
-  core::RunInfo info("pt workprecision", cfg, opt.seed, core::threads());
+  RunContext run("pt workprecision", workprecision_defaults(), opt);
+  const core::Config& cfg = run.cfg;
+  auto& info = run.info;
   const auto model = pt::model_from_config(cfg);
   pt::WorkPrecisionParams wp;
   wp.rate = cfg.get_double("workprecision.rate");
@@ -253,12 +241,13 @@ void run_workprecision(const RunOptions& opt) {
   wp.wells = cfg.get_int("workprecision.wells");
   wp.rtols = cfg.get_doubles("workprecision.rtols");
   wp.dts = cfg.get_doubles("workprecision.dts");
-  if (!(wp.rate > 0)) throw core::Error("workprecision.rate = " + fmt(wp.rate) + " is out of range: must be > 0");
+  if (!(wp.rate > 0))
+    throw core::Error("workprecision.rate = " + format_short(wp.rate, 6) + " is out of range: must be > 0");
   if (wp.wells < 1) throw core::Error("workprecision.wells must be >= 1");
-  const std::filesystem::path out = opt.out;
+  const std::filesystem::path& out = run.out;
   const core::RandomStream land = core::RandomStream(opt.seed).split(0);
   core::info("pt workprecision: " + std::to_string(2 * (wp.rtols.size() + wp.dts.size()) + 1) + " runs at gdot = " +
-             fmt(wp.rate) + " (one thread)");
+             format_short(wp.rate, 6) + " (one thread)");
   const auto rows = pt::work_precision(model, wp, land);
   core::CsvWriter csv(out / "pt_work_precision.csv", {"solver", "setting", "sigma_mean", "rel_error", "cpu_seconds",
                                                        "wells", "wells_per_second", "steps", "status"});
@@ -270,7 +259,7 @@ void run_workprecision(const RunOptions& opt) {
     csv.row_text({r.solver, core::format_double(r.setting), core::format_double(r.sigma_mean),
                   core::format_double(r.rel_error), core::format_double(r.cpu_seconds), std::to_string(r.wells),
                   core::format_double(r.wells_per_second), std::to_string(r.steps), status == "ok" ? "ok" : "\"" + status + "\""});
-    if (r.status == "ok") speed[r.solver + "_" + fmt(r.setting)] = r.wells_per_second;
+    if (r.status == "ok") speed[r.solver + "_" + format_short(r.setting, 6)] = r.wells_per_second;
   }
   csv.commit();
   info.result("wells_per_second", speed);
@@ -284,10 +273,9 @@ void run_workprecision(const RunOptions& opt) {
     ms.row_text({r.solver, core::format_double(r.gmax), core::format_double(r.k0), core::format_double(r.dt_measured),
                  core::format_double(r.dt_theory)});
   ms.commit();
-  core::plot("pt_work_precision.py", {(out / "pt_work_precision.csv").string(), (out / "pt_work_precision.png").string(),
-                                      (out / "pt_stability_map.csv").string(), (out / "pt_stability_map.png").string()});
-  info.write(out);
-  core::info("pt workprecision: wrote pt_work_precision.csv and pt_stability_map.csv in " + out.string());
+  run.plot("pt_work_precision.py", {(out / "pt_work_precision.csv").string(), (out / "pt_work_precision.png").string(),
+                                    (out / "pt_stability_map.csv").string(), (out / "pt_stability_map.png").string()});
+  run.finish("pt workprecision: wrote pt_work_precision.csv and pt_stability_map.csv in " + out.string());
 }
 
 }  // namespace

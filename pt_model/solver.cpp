@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "ode/cvode.hpp"
 
 namespace pt {
@@ -16,11 +16,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+// Numbers in error messages: six significant digits.
+std::string num(double v) { return core::format_short(v, 6); }
 
 // Sample times start + k dt, k = 0, 1, ...
 struct Sampler {
