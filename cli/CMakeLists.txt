@@ -6,6 +6,7 @@ add_executable(agingshear
   pt_commands.cpp
   stack_commands.cpp
   md_commands.cpp
+  md_flowcurve.cpp
   compare_commands.cpp)
 target_link_libraries(agingshear PRIVATE aging core pt_model layer_stack md compare
   CLI11::CLI11 agingshear_warnings)

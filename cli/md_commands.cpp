@@ -324,6 +324,8 @@ void register_md(CLI::App& app) {
   exp->add_option("--out", *eout, "Output data file")->capture_default_str();
   exp->callback([ein, eout] { run_export(*ein, *eout); });
 
+  register_md_flowcurve(group);
+
   add_print_defaults(group, "md", md::default_toml());
 }
 

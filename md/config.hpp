@@ -5,6 +5,7 @@
 
 #include "core/config.hpp"
 #include "md/engine.hpp"
+#include "md/flowcurve.hpp"
 #include "md/protocols.hpp"
 
 namespace md {
@@ -15,5 +16,6 @@ std::string default_toml();
 Params params_from_config(const core::Config& cfg);
 PrepareSpec prepare_from_config(const core::Config& cfg);
 ShearSpec shear_from_config(const core::Config& cfg);
+FlowCurveSpec flowcurve_from_config(const core::Config& cfg);
 
 }  // namespace md

@@ -29,6 +29,17 @@ min_distance_ratio = 0.0 # optional stop: smallest d/(R_i+R_j) allowed in a cont
 sample_every = 100       # md shear: steps between rows of trace.csv
 snapshot_every = 0       # md shear: steps between snapshots (0: only the last)
 checkpoint_every = 100000  # md shear: steps between checkpoints (0: only at the end or on a signal)
+rates = [5e-5, 1.5e-4, 5e-4, 1.5e-3, 5e-3, 1.5e-2, 5e-2, 1e-1]  # md flowcurve: strain rates (the paper's range)
+flow_reference = true    # md flowcurve: also the curve without attraction (V0 = 0), flowcurve_noaging.csv
+flow_check_strain = 0.25 # md flowcurve: strain between two looks at the steady window
+flow_strain_min = 1.0    # md flowcurve: no look before this strain (the overshoot of a fresh packing)
+flow_window_min = 0.5    # md flowcurve: the window spans at least this strain
+flow_sem_target = 0.01   # md flowcurve: a point ends when sem < target * |mean stress| ...
+flow_strain_max = 4.0    # ... or at this strain ...
+flow_time_max = 20000.0  # ... or this time (2e6 steps at dt = 0.01: the lowest rates)
+flow_sample_every = 50   # md flowcurve: steps between stress samples
+profile_bins = 50        # md flowcurve: rows of the velocity profile across L_y (the paper's 50 x 50 grid)
+band_threshold = 0.5     # md flowcurve: a row slides when its local rate exceeds this times gdot (band_sliding)
 prep_phi0 = 0.8          # md prepare: packing fraction of the random start
 prep_drag = 0.1          # md prepare: background drag on the velocities
 prep_tau = 5.0           # md prepare: isotropic barostat time
@@ -74,6 +85,22 @@ PrepareSpec prepare_from_config(const core::Config& cfg) {
   core::require(s.tau > 0.0, "md.prep_tau", s.tau, "must be > 0");
   core::require(s.max_steps >= 1000, "md.prep_max_steps", double(s.max_steps), "must be >= 1000");
   core::require(cfg.get_int("md.n") >= 10, "md.n", double(cfg.get_int("md.n")), "must be >= 10");
+  return s;
+}
+
+FlowCurveSpec flowcurve_from_config(const core::Config& cfg) {
+  FlowCurveSpec s;
+  s.rates = cfg.get_doubles("md.rates");
+  s.check_strain = cfg.get_double("md.flow_check_strain");
+  s.strain_min = cfg.get_double("md.flow_strain_min");
+  s.window_min = cfg.get_double("md.flow_window_min");
+  s.sem_target = cfg.get_double("md.flow_sem_target");
+  s.strain_max = cfg.get_double("md.flow_strain_max");
+  s.time_max = cfg.get_double("md.flow_time_max");
+  s.sample_every = cfg.get_int("md.flow_sample_every");
+  s.profile_bins = static_cast<int>(cfg.get_int("md.profile_bins"));
+  s.band_threshold = cfg.get_double("md.band_threshold");
+  s.validate();
   return s;
 }
 

@@ -86,13 +86,13 @@ void Engine::begin_forces(ForcePass& f, bool kick, bool stress, Balance* balance
 // per block, so the order of the blocks changes no bit.
 void Engine::run_forces(ForcePass& f, Team& team) {
   const std::size_t n = f.n;
-  const int t = thread_id();
+  const int t = team.thread();
   const unsigned pass = team.begin_pass(t);
   const double t_start = f.balance ? seconds_now() : 0.0;
-  const auto [b0, b1] = f.range(t, team_size());
+  const auto [b0, b1] = f.range(t, team.size());
   // scatter only in the split the flags were made for (not if OpenMP gave the region another
   // number of threads: then every block is gathered from its entries)
-  const bool scattering = !f.scatter.empty() && team_size() == f.nt;
+  const bool scattering = !f.scatter.empty() && team.size() == f.nt;
   ForceArgs a = f.a;
   a.scatter = f.scatter.data();
   const ForceRangeFn pair_pass = force_range_for(f.term, f.stress, scattering);

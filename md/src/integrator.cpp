@@ -82,7 +82,7 @@ void Engine::step_parallel(StepWork& w, Team& team) {
   if (w.drifted) {
     if (w.max_move2 <= lim * lim && !needs_rebuild(w.max_disp2)) {
       run_forces(f, team);
-      if (thread_id() == 0) w.forces_done = true;
+      if (team.thread() == 0) w.forces_done = true;
     }
     return;
   }
@@ -97,20 +97,20 @@ void Engine::step_parallel(StepWork& w, Team& team) {
     const Drift::Arrays now = f.now;
     const double *fx = p_.fx.data(), *fy = p_.fy.data();
     const double t_start = f.balance ? seconds_now() : 0.0;
-    const auto [b0, b1] = f.range(thread_id(), team_size());
+    const auto [b0, b1] = f.range(team.thread(), team.size());
     for (std::size_t b = b0; b < b1; ++b) {
       double move2 = 0.0, disp2 = 0.0;
       drift_in_place(b * kBlock, std::min(n, (b + 1) * kBlock), local, fx, fy, now, move2, disp2);
       f.sums[b].move2 = move2, f.sums[b].disp2 = disp2;
     }
-    if (f.balance) f.balance->busy[thread_id()].busy += seconds_now() - t_start;
+    if (f.balance) f.balance->busy[team.thread()].busy += seconds_now() - t_start;
   }
-  team.wait(team_size());
+  team.wait(team.size());
   double m = 0.0, d = 0.0;
   for (std::size_t b = 0; b < nb; ++b) m = std::max(m, f.sums[b].move2), d = std::max(d, f.sums[b].disp2);
   const bool go = m <= lim * lim && !needs_rebuild(d);
   if (go) run_forces(f, team);
-  if (thread_id() == 0) w.max_move2 = m, w.max_disp2 = d, w.forces_done = go;
+  if (team.thread() == 0) w.max_move2 = m, w.max_disp2 = d, w.forces_done = go;
 }
 
 bool Engine::step_check(StepWork& w) {
@@ -172,7 +172,7 @@ void Engine::run(std::int64_t k, bool need_stress_last) {
   while (done < k) {
     const int nt = nthreads_for(p_.size(), max_threads_);
     if (nt == 1) {
-      Team solo(1);
+      Team solo(1, false);  // no region of its own (maybe inside a caller's)
       step_begin(w, need(done));
       step_parallel(w, solo);
       if (step_check(w)) step_rebuild(w);
@@ -185,7 +185,7 @@ void Engine::run(std::int64_t k, bool need_stress_last) {
     bool stop = false, rebuild = false;
 #pragma omp parallel num_threads(nt)
     {
-      const int t = thread_id();
+      const int t = team.thread();
       const bool lead = t == 0;
       for (unsigned it = 1;; ++it) {
         if (lead) {
@@ -208,7 +208,7 @@ void Engine::run(std::int64_t k, bool need_stress_last) {
           team.finish(t, it);
           continue;
         }
-        team.await_finish(team_size(), it);  // the step's parallel work is done (the team
+        team.await_finish(team.size(), it);  // the step's parallel work is done (the team
                                              // OpenMP gave, which may be smaller than nt)
         try {
           if (step_check(w)) {

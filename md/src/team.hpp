@@ -35,9 +35,17 @@ struct Team {
   // per thread: the last force pass it finished (done) and began (passes); the last step of
   // run() it finished (fin)
   std::vector<Word> done, passes, fin;
-  explicit Team(int nthreads)
+  bool in_region_ = true;
+  // in_region false: the team is the calling thread alone, with no parallel region of the
+  // engine's own (run()'s one-thread path), possibly inside someone else's region (engines side
+  // by side in core::parallel_for): its thread and size are then 0 and 1, not the enclosing
+  // region's.
+  explicit Team(int nthreads, bool in_region = true)
       : done(static_cast<std::size_t>(nthreads)), passes(static_cast<std::size_t>(nthreads)),
-        fin(static_cast<std::size_t>(nthreads)) {}
+        fin(static_cast<std::size_t>(nthreads)), in_region_(in_region) {}
+  //! This thread's number in the team, and the team's size (as OpenMP gave it).
+  int thread() const { return in_region_ ? thread_id() : 0; }
+  int size() const { return in_region_ ? team_size() : 1; }
 
   // Returns once w != old.
   void await(std::atomic<unsigned>& w, unsigned old) {

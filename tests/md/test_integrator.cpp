@@ -292,3 +292,29 @@ TEST(Engine, StressOnDemandLeavesTrajectoryBitIdentical) {
   EXPECT_THROW(b.step(), core::Error);
 }
 
+
+// Engines side by side, one per thread of an enclosing parallel loop (md flowcurve's points),
+// run on their own thread each and give the bits they give alone. (An engine on one thread once
+// took the enclosing region's team for its own and waited for a partner that never came.)
+TEST(Integrator, EnginesSideBySideInAParallelLoop) {
+  const auto [p, box] = tiled_packing(4);  // above the size where an engine would use threads
+  core::set_threads(1);
+  const auto alone = shear_trace(p, box, Barostat::normal, 1);
+  core::set_threads(2);
+  std::vector<std::vector<double>> side(2);
+  core::parallel_for(2, [&](std::size_t k) {
+    Params q;
+    q.barostat = Barostat::normal;
+    Engine e = start_shear(p, box, q, log_aging(), 0.01);
+    e.set_max_threads(1);
+    for (int s = 0; s < 300; ++s) {
+      e.step();
+      side[k].push_back(e.last().interaction.xy);
+      side[k].push_back(e.box().ly);
+      side[k].push_back(e.particles().fx[1234]);
+    }
+  });
+  core::set_threads(1);
+  expect_same_bits(alone, side[0]);
+  expect_same_bits(alone, side[1]);
+}
