@@ -31,8 +31,4 @@ struct SteadyWindow {
 //! The window of x from mser_truncation(x, batch) on, with its statistics.
 SteadyWindow steady_window(const std::vector<double>& x, std::size_t batch = 5, int blocks = 10);
 
-//! Mean, standard deviation and block-average standard error of the mean of v (blocks equal
-//! blocks in order, the remainder left out of the error), as the tiers' flow curves report them.
-void block_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem);
-
 }  // namespace core

@@ -23,3 +23,5 @@ endforeach()
 add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:agingshear>)
 # md shear interrupted (SIGINT, SIGTERM, SIGKILL, a torn trace) and resumed: the same bytes.
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:agingshear>)
+# The MD protocols at a reduced size: files, resume without redoing finished points, bad input.
+add_test(NAME cli_md_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_protocols_test.sh $<TARGET_FILE:agingshear>)

@@ -1,6 +1,8 @@
 // core/src/steady_state.cpp -- see core/steady_state.hpp.
 #include "core/steady_state.hpp"
 
+#include "core/block_stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -30,43 +32,19 @@ std::size_t mser_truncation(const std::vector<double>& x, std::size_t batch) {
   return best * batch;
 }
 
-void block_statistics(const std::vector<double>& v, int blocks, double& mean, double& std, double& sem) {
-  mean = std = sem = 0.0;
-  const std::size_t n = v.size();
-  if (n == 0) return;
-  double s = 0.0, s2 = 0.0;
-  for (double x : v) s += x;
-  mean = s / double(n);
-  for (double x : v) s2 += (x - mean) * (x - mean);
-  std = std::sqrt(s2 / double(n));
-  const std::size_t b = std::min<std::size_t>(std::size_t(std::max(blocks, 2)), n);
-  const std::size_t per = n / b;
-  if (per == 0 || b < 2) return;
-  std::vector<double> bm(b, 0.0);
-  for (std::size_t k = 0; k < b; ++k) {
-    for (std::size_t i = k * per; i < (k + 1) * per; ++i) bm[k] += v[i];
-    bm[k] /= double(per);
-  }
-  double m = 0.0, q = 0.0;
-  for (double x : bm) m += x;
-  m /= double(b);
-  for (double x : bm) q += (x - m) * (x - m);
-  sem = std::sqrt(q / double(b - 1) / double(b));
-}
-
 SteadyWindow steady_window(const std::vector<double>& x, std::size_t batch, int blocks) {
   SteadyWindow w;
   w.first = mser_truncation(x, batch);
   const std::vector<double> kept(x.begin() + static_cast<std::ptrdiff_t>(w.first), x.end());
   w.count = kept.size();
-  block_statistics(kept, blocks, w.mean, w.std, w.sem);
+  const SampleStats all = sample_stats(kept, blocks);
+  w.mean = all.mean, w.std = all.std, w.sem = all.sem;
   const std::size_t h = kept.size() / 2;
   if (h >= 2) {
-    double m1, s1, e1, m2, s2, e2;
-    block_statistics({kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(h)}, blocks / 2, m1, s1, e1);
-    block_statistics({kept.begin() + static_cast<std::ptrdiff_t>(h), kept.end()}, blocks / 2, m2, s2, e2);
-    w.drift = m2 - m1;
-    w.drift_sem = std::sqrt(e1 * e1 + e2 * e2);
+    const SampleStats a = sample_stats({kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(h)}, blocks / 2);
+    const SampleStats b = sample_stats({kept.begin() + static_cast<std::ptrdiff_t>(h), kept.end()}, blocks / 2);
+    w.drift = b.mean - a.mean;
+    w.drift_sem = std::sqrt(a.sem * a.sem + b.sem * b.sem);
   }
   return w;
 }
