@@ -2,15 +2,7 @@
 # tests/cli/cli_test.sh AGINGSHEAR -- end-to-end checks of the command line: help, version,
 # exit code 2 with a one-line message on bad input (nothing written), plots optional.
 set -u
-bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-pass=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
-}
+source "$(dirname "$0")/harness.sh"
 
 "$bin" --help >"$tmp/help" 2>&1
 check "help exits 0 and lists tools" grep -q "aging" "$tmp/help"
@@ -119,5 +111,4 @@ if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   done
 fi
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

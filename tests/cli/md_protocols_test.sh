@@ -3,15 +3,7 @@
 # (100 disks, short windows): files, resume without redoing finished points, bad input.
 set -u
 set -m
-bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-pass=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
-}
+source "$(dirname "$0")/harness.sh"
 json() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['results'][sys.argv[2]])" "$@"; }
 
 "$bin" md prepare --quiet --no-plot --out "$tmp/prep" --set md.n=100 2>/dev/null
@@ -70,5 +62,4 @@ bad "a window longer than the run" --from "$tmp/prep" --set md.flow_window_min=5
 "$bin" md shear --quiet --no-plot --from "$tmp/prep" --out "$tmp/run" --set md.strain=0.01 2>/dev/null
 bad "a checkpoint as --from" --from "$tmp/run/checkpoint.bin"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -5,15 +5,7 @@
 # continues the trace; a new run into a folder holding one is refused without --fresh.
 set -u
 set -m  # background jobs in their own process group, so that they take SIGINT like a terminal's
-bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-pass=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
-}
+source "$(dirname "$0")/harness.sh"
 
 "$bin" md prepare --quiet --no-plot --out "$tmp/prep" --set md.n=100 2>/dev/null
 args=(--quiet --no-plot --set md.rate=0.01 --set md.sample_every=10
@@ -93,5 +85,4 @@ shear --from "$tmp/prep" --out "$tmp/full" --fresh --set md.strain=1 --set md.sn
 check "--fresh starts over" test "$(wc -l <"$tmp/full/trace.csv")" -eq 1002
 check "--fresh removes the old snapshots" test ! -e "$tmp/full/snap_000020000.xyz"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish
