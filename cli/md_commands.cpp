@@ -325,6 +325,7 @@ void register_md(CLI::App& app) {
   exp->callback([ein, eout] { run_export(*ein, *eout); });
 
   register_md_flowcurve(group);
+  register_md_ratemap(group);
 
   add_print_defaults(group, "md", md::default_toml());
 }
