@@ -62,4 +62,30 @@ bad "a window longer than the run" --from "$tmp/prep" --set md.flow_window_min=5
 "$bin" md shear --quiet --no-plot --from "$tmp/prep" --out "$tmp/run" --set md.strain=0.01 2>/dev/null
 bad "a checkpoint as --from" --from "$tmp/run/checkpoint.bin"
 
+# md ratemap: from the snapshots of a short shear, after the fact.
+"$bin" md shear --quiet --no-plot --from "$tmp/prep" --out "$tmp/rm" --set md.strain=0.1 \
+  --set md.snapshot_every=250 2>/dev/null
+rmset=(--set 'ratemap.windows=[0.02,0.05]' --set ratemap.bins_x=10 --set ratemap.bins_y=10)
+"$bin" md ratemap --quiet --in "$tmp/rm" "${rmset[@]}" 2>"$tmp/rm.err"; rc=$?
+check "md ratemap exits 0" test "$rc" -eq 0
+check "ratemap_0.csv and ratemap_1.csv: a row per cell" bash -c "test \$(wc -l <'$tmp/rm/ratemap/ratemap_0.csv') -eq 101 && test \$(wc -l <'$tmp/rm/ratemap/ratemap_1.csv') -eq 101"
+check "ratemap_0.csv starts ix,iy,x,y,rate" bash -c "head -1 '$tmp/rm/ratemap/ratemap_0.csv' | grep -q '^ix,iy,x,y,rate'"
+check "windows.csv: a row per window" test "$(wc -l <"$tmp/rm/ratemap/windows.csv")" -eq 3
+check "windows.csv starts window,strain_start,strain_end,snapshots" bash -c "head -1 '$tmp/rm/ratemap/windows.csv' | grep -q '^window,strain_start,strain_end,snapshots,'"
+check "profile.csv: a row per row" test "$(wc -l <"$tmp/rm/ratemap/profile.csv")" -eq 11
+check "run.json has the band share" bash -c "python3 -c \"import json; json.load(open('$tmp/rm/ratemap/run.json'))['results']['band_share']\""
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  check "ratemap.png drawn" test -s "$tmp/rm/ratemap/ratemap.png"
+fi
+badmap() {  # badmap NAME ARGS...: exit 2, one line, no output folder
+  local name=$1; shift
+  "$bin" md ratemap --quiet --out "$tmp/badmap" "$@" 2>"$tmp/badmap.err"; local rc=$?
+  check "md ratemap: $name exits 2 with one line" bash -c "test $rc -eq 2 && test \$(wc -l <'$tmp/badmap.err') -eq 1"
+  check "md ratemap: $name writes nothing" test ! -e "$tmp/badmap"
+}
+badmap "a window longer than the run" --in "$tmp/rm" --set 'ratemap.windows=[5]'
+check "the long-window message names ratemap.windows" grep -q "ratemap.windows" "$tmp/badmap.err"
+badmap "a folder without snapshots" --in "$tmp/prep"
+badmap "one bin" --in "$tmp/rm" --set ratemap.bins_x=1
+
 finish
