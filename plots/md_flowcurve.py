@@ -42,6 +42,27 @@ ax = axes[2]
 for c, color, label in curves:
     order = sorted(range(len(c["rate"])), key=lambda i: c["rate"][i])
     ax.plot([c["rate"][i] for i in order], [c["band_share"][i] for i in order], "o-", color=color, label=label)
+# The lever rule on the aged curve: share = gdot / gdot_0 on the branch where the band thins as
+# the rate falls. The points with a band (0.05 < share < 0.9), from the thinnest one (the highest
+# rate among those within 5 % of the smallest share: delta* / L_y) up; gdot_0 the median inner
+# rate of that branch; gdot* = gdot_0 delta* / L_y, below which the band cannot thin further.
+band = sorted((i for i in range(len(main["rate"])) if 0.05 < main["band_share"][i] < 0.9),
+              key=lambda i: main["rate"][i])
+if len(band) >= 2:
+    thinnest = min(main["band_share"][i] for i in band)
+    start = max(main["rate"][i] for i in band if main["band_share"][i] <= 1.05 * thinnest)
+    branch = [i for i in band if main["rate"][i] >= start]
+    inner = sorted(main["band_rate"][i] for i in branch)
+    mid = len(inner) // 2
+    gdot0 = inner[mid] if len(inner) % 2 else 0.5 * (inner[mid - 1] + inner[mid])
+    gstar = gdot0 * thinnest
+    lo, hi = min(main["rate"]), max(main["rate"])
+    xs = [lo * (hi / lo) ** (k / 50) for k in range(51)]
+    ax.plot([x for x in xs if x / gdot0 <= 1.05], [x / gdot0 for x in xs if x / gdot0 <= 1.05], "k--", lw=1,
+            label=r"lever rule $\dot\gamma/\dot\gamma_0$, $\dot\gamma_0$ = %.3g" % gdot0)
+    ax.axhline(thinnest, color="gray", lw=0.8, ls=":", label=r"thinnest band $\delta^*/L_y$ = %.3f" % thinnest)
+    ax.axvline(gstar, color="gray", lw=0.8, ls="-.", label=r"$\dot\gamma^* = \dot\gamma_0 \delta^*/L_y$ = %.2g" % gstar)
+    ax.legend(fontsize=7, loc="lower right")
 ax.set_xscale("log")
 ax.set_ylim(0, 1.1)
 ax.set_xlabel(r"strain rate $\dot\gamma$")
