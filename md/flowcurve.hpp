@@ -64,13 +64,14 @@ struct FlowCurvePoint {
   std::vector<double> local;            //!< local rates between rows
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
+  bool stopped = false;                 //!< ended early by the stop request (not a result)
   //! The samples: t, strain, sigma_xy, sigma_xy_diss, p_xx, p_yy, l_y, mean_g.
   std::vector<std::vector<double>> trace;
 };
 
 //! One point from a packing (positions, radii; velocities replaced by the flow). `stop` is
-//! polled between chunks: true ends the point early (returned with steps < the caps, converged
-//! false; the caller drops it). The engine runs on at most `threads` threads (0: core::threads()).
+//! polled between chunks: true ends the point early (returned with `stopped` set; the caller
+//! drops it). The engine runs on at most `threads` threads (0: core::threads()).
 FlowCurvePoint flow_curve_point(const Particles& packing, const LeesEdwardsBox& box, const Params& params,
                                 const aging::Aging& aging, double rate, const FlowCurveSpec& spec,
                                 int threads, const std::function<bool()>& stop);

@@ -107,6 +107,7 @@ FlowCurvePoint flow_curve_point(const Particles& packing, const LeesEdwardsBox& 
     }
     if (stop && stop()) {
       pt.steps = e.step_count();
+      pt.stopped = true;
       return pt;
     }
     const bool at_cap = e.step_count() >= cap;

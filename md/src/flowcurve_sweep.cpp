@@ -125,7 +125,7 @@ FlowCurveSweep flow_curve_sweep(const Particles& packing, const LeesEdwardsBox& 
         return;
       }
       pt = flow_curve_point(packing, box, p, a, task.rate, spec, engine_threads, stop);
-      if (stop && stop()) {  // ended early: not kept
+      if (pt.stopped) {  // ended early: not kept (a point finished before the request is)
         stopped[t] = 1;
         return;
       }

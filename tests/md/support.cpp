@@ -72,14 +72,19 @@ std::vector<double> shear_trace(const Particles& p, const LeesEdwardsBox& box, B
   Params q;
   q.barostat = baro;
   Engine e = start_shear(p, box, q, log_aging(), 0.01);
+  std::vector<double> trace = step_trace(e, 300);
+  core::set_threads(1);
+  return trace;
+}
+
+std::vector<double> step_trace(Engine& e, int steps) {
   std::vector<double> trace;
-  for (int s = 0; s < 300; ++s) {
+  for (int s = 0; s < steps; ++s) {
     e.step();
     trace.push_back(e.last().interaction.xy);
     trace.push_back(e.box().ly);
     trace.push_back(e.particles().fx[1234]);
   }
-  core::set_threads(1);
   return trace;
 }
 

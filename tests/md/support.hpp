@@ -41,7 +41,9 @@ struct Packing {
 const Packing& packing200();
 //! The 200-disk packing tiled k x k.
 std::pair<Particles, LeesEdwardsBox> tiled_packing(int k);
-//! 300 steps of shear: the stress, L_y and one force per step.
+//! `steps` steps of e: the stress, L_y and the force on particle 1234 after each.
+std::vector<double> step_trace(Engine& e, int steps);
+//! 300 steps of shear (step_trace) on `threads` threads.
 std::vector<double> shear_trace(const Particles& p, const LeesEdwardsBox& box, Barostat baro, int threads);
 void expect_same_bits(const std::vector<double>& a, const std::vector<double>& b);
 

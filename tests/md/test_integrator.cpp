@@ -307,12 +307,7 @@ TEST(Integrator, EnginesSideBySideInAParallelLoop) {
     q.barostat = Barostat::normal;
     Engine e = start_shear(p, box, q, log_aging(), 0.01);
     e.set_max_threads(1);
-    for (int s = 0; s < 300; ++s) {
-      e.step();
-      side[k].push_back(e.last().interaction.xy);
-      side[k].push_back(e.box().ly);
-      side[k].push_back(e.particles().fx[1234]);
-    }
+    side[k] = step_trace(e, 300);
   });
   core::set_threads(1);
   expect_same_bits(alone, side[0]);
