@@ -46,12 +46,15 @@ for c, color, label in curves:
 # the rate falls. The points with a band (0.05 < share < 0.9), from the thinnest one (the highest
 # rate among those within 5 % of the smallest share: delta* / L_y) up; gdot_0 the median inner
 # rate of that branch; gdot* = gdot_0 delta* / L_y, below which the band cannot thin further.
+# Drawn only when the branch has at least three points: with two, one noisy profile sets gdot_0.
 band = sorted((i for i in range(len(main["rate"])) if 0.05 < main["band_share"][i] < 0.9),
               key=lambda i: main["rate"][i])
-if len(band) >= 2:
+branch = []
+if band:
     thinnest = min(main["band_share"][i] for i in band)
     start = max(main["rate"][i] for i in band if main["band_share"][i] <= 1.05 * thinnest)
     branch = [i for i in band if main["rate"][i] >= start]
+if len(branch) >= 3:
     inner = sorted(main["band_rate"][i] for i in branch)
     mid = len(inner) // 2
     gdot0 = inner[mid] if len(inner) % 2 else 0.5 * (inner[mid - 1] + inner[mid])
