@@ -6,6 +6,7 @@ add_executable(agingshear
   pt_commands.cpp
   stack_commands.cpp
   md_commands.cpp
+  md_protocol.cpp
   md_flowcurve.cpp
   md_ratemap.cpp
   compare_commands.cpp)

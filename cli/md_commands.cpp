@@ -8,6 +8,7 @@
 
 #include "aging/aging.hpp"
 #include "cli/commands.hpp"
+#include "cli/md_protocol.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -81,144 +82,17 @@ void run_prepare(const RunOptions& opt) {
 }
 
 // ---- md shear ------------------------------------------------------------------------------
-// The file behind --from: a checkpoint, a packing/snapshot (.xyz) or a folder holding one.
-fs::path resolve_from(const fs::path& from) {
-  if (fs::is_directory(from)) {
-    for (const char* name : {"checkpoint.bin", "packing.xyz", "last.xyz"})
-      if (fs::exists(from / name)) return from / name;
-    throw core::Error("--from " + from.string() + ": folder holds no checkpoint.bin, packing.xyz or last.xyz");
-  }
-  if (!fs::exists(from)) throw core::Error("--from " + from.string() + ": no such file or folder");
-  return from;
-}
-
-// The files a shear run writes into its folder (removed by --fresh before a new run there).
-bool is_shear_output(const fs::path& p) {
-  const std::string name = p.filename().string();
-  return name == "trace.csv" || name == "checkpoint.bin" || name == "last.xyz" || name == "run.json" ||
-         name == "trace.png" || name == "last.png" ||
-         (name.rfind("snap_", 0) == 0 && p.extension() == ".xyz");
-}
-
-// run.json of the run being resumed (empty if there is none or it is not an md shear run).
-nlohmann::json earlier_run(const fs::path& dir) {
-  std::ifstream f(dir / "run.json");
-  if (!f) return {};
-  try {
-    nlohmann::json j = nlohmann::json::parse(f);
-    if (j.value("tool", "") == "md shear") return j;
-  } catch (const std::exception&) {
-  }
-  return {};
-}
-
-void run_shear(const RunOptions& opt, const std::string& from_arg, bool fresh) {
-  const fs::path from = resolve_from(from_arg);
-  const bool resume = md::is_checkpoint(from);
-  const fs::path out = opt.out;
-  md::CheckpointData ck;
-  core::Config cfg = resolve_config(md::default_toml(), opt);
-  if (resume) {
-    // The checkpoint's configuration, then the user's file and --set on top.
-    ck = md::read_checkpoint(from);
-    cfg = core::Config::from_defaults(md::default_toml());
-    cfg.merge_text(ck.meta, "checkpoint " + from.string());
-    if (!opt.config_file.empty()) cfg.merge_file(opt.config_file);
-    for (const auto& s : opt.sets) cfg.set(s);
-  }
-  const fs::path from_dir = fs::absolute(from).parent_path();
-  const bool own_folder = resume && fs::equivalent(out, from_dir);
-  // A new run would replace the files of the one in this folder: only on request.
-  const bool replace = !own_folder && fs::exists(out / "checkpoint.bin");
-  if (replace && !fresh)
-    throw core::Error(out.string() + " already holds a run (checkpoint.bin); continue it with --from " +
-                      out.string() + " --out " + out.string() +
-                      ", or start over there with --fresh (its files are replaced)");
-  md::Params params = md::params_from_config(cfg);
-  const md::ShearSpec spec = md::shear_from_config(cfg);
-  const aging::Aging ag = aging::from_config(cfg, 0.0);
-  const double rate = cfg.get_double("md.rate");
-
-  auto make_engine = [&]() {
-    if (resume) {
-      md::Engine e = md::Engine::load_state(ck.state, ag);
-      e.set_params(params);
-      e.set_rate(rate);
-      return e;
-    }
-    const md::Snapshot s = md::read_xyz(from);
-    return md::start_shear(s.particles, s.box, params, ag, rate);
+// One segment at md.rate for md.strain (or md.time); a checkpoint from any folder is continued.
+ProtocolCommand shear_command() {
+  ProtocolCommand c;
+  c.tool = "md shear";
+  c.defaults = md::default_toml();
+  c.continue_any = true;
+  c.schedule = [](const core::Config& cfg) {
+    const md::ShearSpec s = md::shear_from_config(cfg);
+    return md::Schedule{{"shear", cfg.get_double("md.rate"), s.strain, s.time, false}};
   };
-  md::Engine e = make_engine();
-  cfg.set("md.n=" + std::to_string(e.particles().size()));  // what runs, not the prepare default
-  if (replace)  // only now: the input is read and every parameter is valid
-    for (const auto& entry : fs::directory_iterator(out))
-      if (entry.is_regular_file() && is_shear_output(entry.path())) fs::remove(entry.path());
-  const std::int64_t last = md::target_steps(spec, params.dt, rate);
-  if (e.step_count() >= last) {
-    // A finished run resumed with the same target: nothing to do, nothing written.
-    core::warn("md shear: " + from.string() + " is already at step " + std::to_string(e.step_count()) +
-               " (strain " + core::format_short(e.strain()) + "), the target is step " + std::to_string(last) +
-               "; nothing done (raise md.strain or md.time to go on)");
-    return;
-  }
-
-  // run.json: the whole run, segment by segment (a resumed run continues the earlier one's).
-  const nlohmann::json before = resume ? earlier_run(from_dir) : nlohmann::json::object();
-  const nlohmann::json before_results = before.value("results", nlohmann::json::object());
-  nlohmann::json segments = nlohmann::json::array();
-  for (const auto& seg : before_results.value("segments", nlohmann::json::array()))
-    if (seg.value("first_step", std::int64_t{0}) < e.step_count()) segments.push_back(seg);
-  const std::string origin = before_results.value("from", from.string());
-  const double wall_before = before_results.value("wall_seconds_total", before.value("wall_seconds", 0.0));
-  core::RunInfo info("md shear", cfg, opt.seed, core::threads());
-  const std::int64_t first_step = e.step_count();
-  auto describe = [&](bool finished, bool stopped) {
-    nlohmann::json seg = {{"from", from.string()}, {"first_step", first_step}, {"last_step", e.step_count()},
-                          {"threads", core::threads()}, {"wall_seconds", info.elapsed_seconds()}};
-    nlohmann::json all = segments;
-    all.push_back(seg);
-    info.result("from", origin);
-    info.result("resumed", resume);
-    info.result("segments", all);
-    info.result("wall_seconds_total", wall_before + info.elapsed_seconds());
-    info.result("steps", e.step_count());
-    info.result("strain", e.strain());
-    info.result("target_steps", last);
-    info.result("rebuilds", e.rebuilds());
-    info.result("finished", finished);
-    info.result("stopped", stopped);
-    info.result("bytes_per_particle", e.bytes_per_particle());
-    info.write(out);
-  };
-
-  core::install_stop_handler();
-  md::ShearOutput files(out, cfg.to_toml(), opt.quiet, last, [&] { describe(false, false); });
-  if (resume) {
-    const fs::path earlier = from_dir / "trace.csv";
-    const std::size_t kept = files.resume_trace(earlier, e.step_count());
-    if (kept == 0 && e.step_count() > 0)
-      core::warn("md shear: no trace.csv beside " + from.string() + "; the trace starts at step " +
-                 std::to_string(e.step_count()));
-  }
-  md::ShearEnd end;
-  try {
-    end = md::run_shear(e, spec, files);
-  } catch (const md::InstabilityError& err) {
-    files.finish();
-    throw core::Error(std::string(err.what()) + " (last good state written to " +
-                      (out / "checkpoint.bin").string() + ")");
-  }
-  files.finish();
-  describe(end == md::ShearEnd::done, end == md::ShearEnd::stopped);
-  core::plot("md_trace.py", {(out / "trace.csv").string(), (out / "trace.png").string()});
-  core::plot("md_snapshot.py", {(out / "last.xyz").string(), (out / "last.png").string()});
-  if (end == md::ShearEnd::stopped)
-    core::info("md shear: stopped at step " + std::to_string(e.step_count()) + "; continue with `agingshear md shear --from " +
-               out.string() + " --out " + out.string() + "`");
-  else
-    core::info("md shear: " + std::to_string(e.step_count()) + " steps, strain " + core::format_short(e.strain()) +
-               " -> " + (out / "trace.csv").string());
+  return c;
 }
 
 // ---- md forces -----------------------------------------------------------------------------
@@ -297,16 +171,9 @@ void register_md(CLI::App& app) {
   auto popt = add_run_options(prep, "runs/md-prepare");
   prep->callback([popt] { run_prepare(*popt); });
 
-  auto* shear = group->add_subcommand(
-      "shear", "Shear a packing or resume a checkpoint: trace.csv, snapshots, checkpoint.bin, last.png");
-  auto sopt = add_run_options(shear, "runs/md-shear");
-  auto from = std::make_shared<std::string>();
-  shear->add_option("--from", *from, "A packing (.xyz), a checkpoint (.bin) or a folder holding one")->required();
-  auto fresh = std::make_shared<bool>(false);
-  shear->add_flag("--fresh", *fresh,
-                  "Start a new run in an --out folder that holds an earlier one (its trace, snapshots and "
-                  "checkpoint are replaced); without it such a run is refused");
-  shear->callback([sopt, from, fresh] { run_shear(*sopt, *from, *fresh); });
+  add_protocol_command(group, "shear",
+                       "Shear a packing or resume a checkpoint: trace.csv, snapshots, checkpoint.bin, last.png",
+                       shear_command, "runs/md-shear");
 
   auto* forces = group->add_subcommand(
       "forces", "Per-particle forces (forces.csv) and stress (stress.csv) of one configuration");

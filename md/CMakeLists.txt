@@ -11,6 +11,7 @@ add_library(md
   src/state_io.cpp
   src/io.cpp
   src/protocols.cpp
+  src/schedule.cpp
   src/shear_output.cpp
   src/flowcurve.cpp
   src/flowcurve_sweep.cpp

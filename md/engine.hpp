@@ -111,6 +111,9 @@ class Engine {
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   double strain() const { return strain_; }  //!< int gdot dt since construction
+  //! Starts the step, time and strain counters again at 0, for a protocol that starts from
+  //! another run's state; the contact ages are kept (they run on the aging clock).
+  void restart_counters();
   const StepObservables& last() const { return obs_; }
   std::int64_t rebuilds() const { return rebuilds_; }
 

@@ -26,9 +26,10 @@ const std::vector<std::string>& trace_columns();
 class ShearOutput : public ShearObserver {
  public:
   //! out: the run's folder; meta: the resolved configuration stored in each checkpoint; last:
-  //! the target step (for the progress line); on_checkpoint: called after each checkpoint.
+  //! the target step (for the progress line); on_checkpoint: called after each checkpoint;
+  //! label: the progress line's name.
   ShearOutput(std::filesystem::path out, std::string meta, bool quiet, std::int64_t last,
-              std::function<void()> on_checkpoint);
+              std::function<void()> on_checkpoint, const std::string& label = "md shear");
 
   //! Continues the trace of the run being resumed (its rows up to the checkpoint at `step`);
   //! returns the number of rows kept.

@@ -81,5 +81,12 @@ void Engine::refresh() {
   compute_forces_and_kick(false);
 }
 
+void Engine::restart_counters() {
+  stress_step_ = stress_step_ == step_ ? 0 : -1;
+  time_ = 0.0;
+  step_ = 0;
+  strain_ = 0.0;
+}
+
 
 }  // namespace md

@@ -25,8 +25,8 @@ const std::vector<std::string>& trace_columns() {
 }
 
 ShearOutput::ShearOutput(std::filesystem::path out, std::string meta, bool quiet, std::int64_t last,
-                         std::function<void()> on_checkpoint)
-    : out_(std::move(out)), meta_(std::move(meta)), progress_("md shear", double(last), quiet, "steps"),
+                         std::function<void()> on_checkpoint, const std::string& label)
+    : out_(std::move(out)), meta_(std::move(meta)), progress_(label, double(last), quiet, "steps"),
       trace_(out_ / "trace.csv", trace_columns(), "step"), on_checkpoint_(std::move(on_checkpoint)) {}
 
 std::size_t ShearOutput::resume_trace(const std::filesystem::path& earlier, std::int64_t step) {
