@@ -7,6 +7,7 @@ add_executable(agingshear
   stack_commands.cpp
   md_commands.cpp
   md_protocol.cpp
+  md_ratestep.cpp
   md_flowcurve.cpp
   md_ratemap.cpp
   compare_commands.cpp)

@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -57,7 +58,9 @@ struct RunContext {
 };
 
 //! Adds a `defaults` subcommand to a tool that prints its documented default configuration.
-void add_print_defaults(CLI::App* group, std::string name, std::string defaults_toml);
+//! With `tools` (name, text): `defaults NAME` prints that tool's text instead.
+void add_print_defaults(CLI::App* group, std::string name, std::string defaults_toml,
+                        std::vector<std::pair<std::string, std::string>> tools = {});
 
 void register_aging(CLI::App& app);
 void register_pt(CLI::App& app);
@@ -65,6 +68,8 @@ void register_stack(CLI::App& app);
 void register_md(CLI::App& app);
 void register_md_flowcurve(CLI::App* md_group);
 void register_md_ratemap(CLI::App* md_group);
+//! The md protocol commands; each returns (its name, its defaults text) for `md defaults NAME`.
+std::pair<std::string, std::string> register_md_ratestep(CLI::App* md_group);
 void register_compare(CLI::App& app);
 
 //! The demo: a list of agingshear command lines run in order, each writing under runs/demo/.

@@ -3,6 +3,7 @@
 
 #include "cli/commands.hpp"
 #include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "core/plot.hpp"
 #include "core/progress.hpp"
 #include "core/run_info.hpp"
@@ -50,10 +51,29 @@ void RunContext::finish(const std::string& message) const {
   core::info(message);
 }
 
-void add_print_defaults(CLI::App* group, std::string name, std::string defaults_toml) {
+void add_print_defaults(CLI::App* group, std::string name, std::string defaults_toml,
+                        std::vector<std::pair<std::string, std::string>> tools) {
   auto* cmd = group->add_subcommand(
-      "defaults", "Print the documented default configuration of `" + name + "` (a valid --config file)");
-  cmd->callback([text = std::move(defaults_toml)] { std::cout << text; });
+      "defaults", "Print the documented default configuration of `" + name + "` (a valid --config file)" +
+                      (tools.empty() ? "" : "; `defaults TOOL` that of one of its tools with its own keys"));
+  auto tool = std::make_shared<std::string>();
+  if (!tools.empty()) {
+    std::string names;
+    for (const auto& t : tools) names += (names.empty() ? "" : ", ") + t.first;
+    cmd->add_option("tool", *tool, "One of: " + names);
+  }
+  cmd->callback([text = std::move(defaults_toml), tools = std::move(tools), tool] {
+    if (tool->empty()) {
+      std::cout << text;
+      return;
+    }
+    for (const auto& t : tools)
+      if (t.first == *tool) {
+        std::cout << t.second;
+        return;
+      }
+    throw core::Error("defaults: no tool \"" + *tool + "\" here");
+  });
 }
 
 std::unique_ptr<CLI::App> make_app() {

@@ -193,8 +193,10 @@ void register_md(CLI::App& app) {
 
   register_md_flowcurve(group);
   register_md_ratemap(group);
+  std::vector<std::pair<std::string, std::string>> tools;
+  tools.push_back(register_md_ratestep(group));
 
-  add_print_defaults(group, "md", md::default_toml());
+  add_print_defaults(group, "md", md::default_toml(), tools);
 }
 
 void demo_steps_md(std::vector<std::vector<std::string>>& steps, const std::string& out_root) {

@@ -27,6 +27,7 @@ struct ProtocolRun {
   const md::Engine& engine;    //!< the state at the end
   const md::Schedule& schedule;
   bool ran = false;            //!< false: the run was finished already, nothing was run now
+  std::filesystem::path file(const std::string& name) const { return out / name; }
 };
 
 struct ProtocolCommand {

@@ -12,6 +12,8 @@ add_library(md
   src/io.cpp
   src/protocols.cpp
   src/schedule.cpp
+  src/profile.cpp
+  src/ratestep.cpp
   src/shear_output.cpp
   src/flowcurve.cpp
   src/flowcurve_sweep.cpp

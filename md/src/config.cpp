@@ -50,6 +50,34 @@ prep_ke_tol = 1e-9       # ... and the kinetic energy per disk is below this
 )" + aging::default_toml("log");
 }
 
+std::string default_toml_with(const std::vector<std::pair<std::string, std::string>>& md_values) {
+  const std::string text = default_toml();
+  std::string out;
+  std::size_t at = 0;
+  bool in_md = false;
+  std::vector<bool> used(md_values.size(), false);
+  while (at < text.size()) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(at, end - at);
+    if (!line.empty() && line[0] == '[') in_md = line == "[md]";
+    for (std::size_t k = 0; in_md && k < md_values.size(); ++k) {
+      const auto& [key, value] = md_values[k];
+      if (line.rfind(key + " ", 0) != 0 && line.rfind(key + "=", 0) != 0) continue;
+      const std::size_t hash = line.find('#');
+      std::string head = key + " = " + value;
+      if (head.size() < 25) head.resize(25, ' ');
+      line = head + (hash == std::string::npos ? "# " : line.substr(hash) + " ") + "(this command's default)";
+      used[k] = true;
+    }
+    out += line + "\n";
+    at = end + 1;
+  }
+  for (std::size_t k = 0; k < md_values.size(); ++k)
+    if (!used[k]) throw core::Error("md: no key md." + md_values[k].first + " to give another default");
+  return out;
+}
+
 Params params_from_config(const core::Config& cfg) {
   Params p;
   p.dt = cfg.get_double("md.dt");

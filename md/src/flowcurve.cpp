@@ -1,5 +1,6 @@
 // md/src/flowcurve.cpp -- see md/flowcurve.hpp.
 #include "md/flowcurve.hpp"
+#include "md/profile.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -80,13 +81,12 @@ FlowCurvePoint flow_curve_point(const Particles& packing, const LeesEdwardsBox& 
   for (double r : packing.radius) mean_radius += r / double(packing.size());
 
   std::vector<double> sigma;
-  std::vector<std::vector<double>> sums, counts;  // per chunk: sum of v_x and count per row
+  std::vector<VelocityProfile> chunks;            // per chunk: the v_x sums per row
   std::vector<std::size_t> chunk_start;           // the chunk's first sample
   core::SteadyWindow w;
   while (true) {
     chunk_start.push_back(sigma.size());
-    sums.emplace_back(nb, 0.0);
-    counts.emplace_back(nb, 0.0);
+    chunks.emplace_back(nb);
     const std::int64_t end = std::min(cap, e.step_count() + chunk);
     while (e.step_count() < end) {
       e.run(std::min(spec.sample_every, end - e.step_count()), true);
@@ -95,15 +95,7 @@ FlowCurvePoint flow_curve_point(const Particles& packing, const LeesEdwardsBox& 
       sigma.push_back(o.interaction.xy);
       pt.trace.push_back({e.time(), e.strain(), o.interaction.xy, o.dissipative.xy, o.p_xx(), o.p_yy(),
                           e.box().ly, a.mean_g});
-      const Particles& p = e.particles();
-      const double ly = e.box().ly;
-      auto& s = sums.back();
-      auto& c = counts.back();
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        const auto k = std::min(nb - 1, static_cast<std::size_t>(p.y[i] / ly * double(nb)));
-        s[k] += p.vx[i];
-        c[k] += 1.0;
-      }
+      chunks.back().add(e.particles(), e.box().ly);
     }
     if (stop && stop()) {
       pt.steps = e.step_count();
@@ -135,13 +127,12 @@ FlowCurvePoint flow_curve_point(const Particles& packing, const LeesEdwardsBox& 
   }
   if (n > 0) pt.sigma_xy_diss /= n, pt.p_xx /= n, pt.p_yy /= n, pt.l_y /= n, pt.mean_g /= n;
   // the profile over the chunks inside the window (at least the last one)
-  std::vector<double> su(nb, 0.0), cu(nb, 0.0);
+  VelocityProfile window(nb);
   for (std::size_t c = 0; c < chunk_start.size(); ++c) {
     if (chunk_start[c] < w.first && c + 1 < chunk_start.size()) continue;
-    for (std::size_t k = 0; k < nb; ++k) su[k] += sums[c][k], cu[k] += counts[c][k];
+    window.add(chunks[c]);
   }
-  pt.profile.assign(nb, 0.0);
-  for (std::size_t k = 0; k < nb; ++k) pt.profile[k] = cu[k] > 0.0 ? su[k] / cu[k] : 0.0;
+  pt.profile = window.mean();
   pt.local = local_rates(pt.profile, rate, pt.l_y);
   pt.band = band_measures(pt.local, rate, pt.l_y, spec.band_threshold, 2.0 * mean_radius);
   pt.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
