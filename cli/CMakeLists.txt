@@ -8,8 +8,9 @@ add_executable(agingshear
   md_commands.cpp
   md_flowcurve.cpp
   md_ratemap.cpp
-  compare_commands.cpp)
-target_link_libraries(agingshear PRIVATE aging core pt_model layer_stack md compare
+  compare_commands.cpp
+  events_commands.cpp)
+target_link_libraries(agingshear PRIVATE aging core pt_model layer_stack md compare events
   CLI11::CLI11 agingshear_warnings)
 # The executable lands in build/agingshear, where the README and other tools look for it.
 set_target_properties(agingshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -64,6 +64,7 @@ std::unique_ptr<CLI::App> make_app() {
       "  pt     tier 1, the aging Prandtl-Tomlinson model (mean field)\n"
       "  stack  tier 2, a stack of coupled PT interfaces (shear bands)\n"
       "  md     tier 3, molecular dynamics of soft disks with contact aging\n"
+      "  events the catalogue of stress drops of any tier's trace\n"
       "  demo   the default demo, written under runs/demo/",
       "agingshear");
   app->set_version_flag("--version", "agingshear " + core::version() + " (git " +
@@ -74,6 +75,7 @@ std::unique_ptr<CLI::App> make_app() {
   register_stack(*app);
   register_md(*app);
   register_compare(*app);
+  register_events(*app);
 
   auto* demo = app->add_subcommand("demo", "Run the default demo (every tier's quick look) into --out");
   auto out = std::make_shared<std::string>("runs/demo");
