@@ -26,3 +26,5 @@ add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_te
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:agingshear>)
 # The MD protocols at a reduced size: files, resume without redoing finished points, bad input.
 add_test(NAME cli_md_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_protocols_test.sh $<TARGET_FILE:agingshear>)
+# agingshear events: a PT trace catalogued, the trace files of the tiers, bad input.
+add_test(NAME cli_events COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/events_test.sh $<TARGET_FILE:agingshear>)
