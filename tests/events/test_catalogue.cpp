@@ -17,7 +17,7 @@ bool near(std::uint64_t a, std::uint64_t b, std::uint64_t tol) { return (a > b ?
 
 }  // namespace
 
-TEST(Catalogue, SawtoothStickSlipWithNoise) {
+TEST(EventsCatalogue, SawtoothStickSlipWithNoise) {
   // 200 slips of 0.5 every 100 samples, loading 0.005 per sample, noise 0.01 (floor ~ 0.014,
   // threshold ~ 0.07): every slip found, none else. In noise the start and the end are within
   // gap + 1 samples (a noise decrease just before a slip, or just after, joins its run), most
@@ -45,7 +45,7 @@ TEST(Catalogue, SawtoothStickSlipWithNoise) {
   EXPECT_GE(double(exact), 0.9 * double(known.size()));
 }
 
-TEST(Catalogue, LogDecayGivesNoEventsAndItsAbruptDropsAreFound) {
+TEST(EventsCatalogue, LogDecayGivesNoEventsAndItsAbruptDropsAreFound) {
   // sigma = 3 - 0.5 ln(1 + t / 100): it falls by 2.6 in all, 0.005 per sample at the start
   // (half a noise sigma, a third of a floor), yet no part of it is an event; drops of 0.12 to
   // 0.8 on top are found at their samples with their sizes.
@@ -65,7 +65,7 @@ TEST(Catalogue, LogDecayGivesNoEventsAndItsAbruptDropsAreFound) {
   }
 }
 
-TEST(Catalogue, PureNoiseGivesAlmostNone) {
+TEST(EventsCatalogue, PureNoiseGivesAlmostNone) {
   // For white noise of sigma s the floor is sqrt(2) s, and a drop of k floors needs two samples
   // of one run to differ by k sqrt(2) s, i.e. k standard deviations of their difference: at most
   // about N Phi(-k) = 1e5 * 2.9e-7 = 0.03 events expected per trace at k = 5, so at most one.
@@ -82,7 +82,7 @@ TEST(Catalogue, PureNoiseGivesAlmostNone) {
   EXPECT_GT(events::catalogue(white(100000, 0.01, 101), low).events.size(), 10u);
 }
 
-TEST(Catalogue, StreamingEqualsBatch) {
+TEST(EventsCatalogue, StreamingEqualsBatch) {
   const auto tr = sawtooth(5000, 73, 0.004, 0.3, 0.01, 12);
   const auto c = events::catalogue(tr, {});
   events::EventDetector d(c.params);
@@ -97,7 +97,7 @@ TEST(Catalogue, StreamingEqualsBatch) {
   }
 }
 
-TEST(Catalogue, MemoryGrowsWithEventsNotRows) {
+TEST(EventsCatalogue, MemoryGrowsWithEventsNotRows) {
   // A million rows, 1000 slips: the detector holds the 1000 events (and a few numbers).
   events::DetectorParams p;
   p.threshold = 0.1;
@@ -116,7 +116,7 @@ TEST(Catalogue, MemoryGrowsWithEventsNotRows) {
   EXPECT_EQ(d.samples(), 1000000u);
 }
 
-TEST(Catalogue, UpwardNoiseInsideADropWithinTheGapAndAClearRiseEndsIt) {
+TEST(EventsCatalogue, UpwardNoiseInsideADropWithinTheGapAndAClearRiseEndsIt) {
   events::DetectorParams p;
   p.threshold = 0.45;
   p.step = 0.05;
@@ -143,7 +143,7 @@ TEST(Catalogue, UpwardNoiseInsideADropWithinTheGapAndAClearRiseEndsIt) {
   EXPECT_NEAR(big[0].drop, 0.5, 1e-12);
 }
 
-TEST(Catalogue, CalmStretchLongerThanTheGapSplitsADrop) {
+TEST(EventsCatalogue, CalmStretchLongerThanTheGapSplitsADrop) {
   events::DetectorParams p;
   p.threshold = 0.25;
   p.step = 0.05;
@@ -159,7 +159,7 @@ TEST(Catalogue, CalmStretchLongerThanTheGapSplitsADrop) {
   EXPECT_NEAR(one[0].drop, 0.6, 1e-12);
 }
 
-TEST(Catalogue, ActivityStepSizeAndTruncation) {
+TEST(EventsCatalogue, ActivityStepSizeAndTruncation) {
   events::DetectorParams p;
   p.threshold = 0.2;
   p.step = 0.02;
@@ -188,7 +188,7 @@ TEST(Catalogue, ActivityStepSizeAndTruncation) {
   EXPECT_EQ(e2[0].step_start, -1);
 }
 
-TEST(Catalogue, ParametersAreValidatedNamingTheKey) {
+TEST(EventsCatalogue, ParametersAreValidatedNamingTheKey) {
   auto message = [](auto f) {
     try {
       f();

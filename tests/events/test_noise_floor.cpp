@@ -11,7 +11,7 @@
 
 using namespace events_test;
 
-TEST(NoiseFloor, WhiteNoiseGivesSqrt2Sigma) {
+TEST(EventsNoiseFloor, WhiteNoiseGivesSqrt2Sigma) {
   const double s = 0.01;
   const auto nf = events::measure_noise_floor(sigmas(white(40000, s, 3)));
   EXPECT_NEAR(nf.floor, std::sqrt(2.0) * s, 0.03 * std::sqrt(2.0) * s);
@@ -21,7 +21,7 @@ TEST(NoiseFloor, WhiteNoiseGivesSqrt2Sigma) {
   EXPECT_EQ(nf.stride, 1u);
 }
 
-TEST(NoiseFloor, DriftMovesTheBaselineNotTheFloor) {
+TEST(EventsNoiseFloor, DriftMovesTheBaselineNotTheFloor) {
   const double s = 0.01, rate = 0.02;  // loading of 2 noise sigmas per sample
   auto tr = white(40000, s, 4);
   for (std::size_t i = 0; i < tr.size(); ++i) tr[i].sigma += rate * double(i);
@@ -30,14 +30,14 @@ TEST(NoiseFloor, DriftMovesTheBaselineNotTheFloor) {
   EXPECT_NEAR(nf.floor, std::sqrt(2.0) * s, 0.03 * std::sqrt(2.0) * s);
 }
 
-TEST(NoiseFloor, RareDropsDoNotMoveIt) {
+TEST(EventsNoiseFloor, RareDropsDoNotMoveIt) {
   // A sawtooth with a drop every 50 samples (2% of the increments are outliers of 40 floors).
   const double s = 0.01;
   const auto nf = events::measure_noise_floor(sigmas(sawtooth(40000, 50, 0.005, 0.6, s, 5)));
   EXPECT_NEAR(nf.floor, std::sqrt(2.0) * s, 0.06 * std::sqrt(2.0) * s);
 }
 
-TEST(NoiseFloor, MemoryIsBoundedAndTheSubsampleAgrees) {
+TEST(EventsNoiseFloor, MemoryIsBoundedAndTheSubsampleAgrees) {
   const double s = 0.01;
   const auto tr = sigmas(white(1000000, s, 6));
   events::NoiseFloorMeter small(4096);
@@ -54,7 +54,7 @@ TEST(NoiseFloor, MemoryIsBoundedAndTheSubsampleAgrees) {
   EXPECT_NEAR(b.floor, std::sqrt(2.0) * s, 0.01 * std::sqrt(2.0) * s);
 }
 
-TEST(NoiseFloor, StreamingEqualsBatch) {
+TEST(EventsNoiseFloor, StreamingEqualsBatch) {
   const auto tr = sigmas(sawtooth(5000, 40, 0.01, 0.5, 0.01, 7));
   events::NoiseFloorMeter m(1024);
   for (double x : tr) m.add(x);
@@ -64,7 +64,7 @@ TEST(NoiseFloor, StreamingEqualsBatch) {
   EXPECT_EQ(a.used, b.used);
 }
 
-TEST(NoiseFloor, NoiselessTraceNeedsAnAbsoluteMinimum) {
+TEST(EventsNoiseFloor, NoiselessTraceNeedsAnAbsoluteMinimum) {
   std::vector<double> flat(100, 2.0);
   const auto nf = events::measure_noise_floor(flat);
   EXPECT_EQ(nf.floor, 0.0);
@@ -76,4 +76,4 @@ TEST(NoiseFloor, NoiselessTraceNeedsAnAbsoluteMinimum) {
   EXPECT_EQ(p.step, 0.0);
 }
 
-TEST(NoiseFloor, TooSmallCapacityIsAnError) { EXPECT_THROW(events::NoiseFloorMeter(4), core::Error); }
+TEST(EventsNoiseFloor, TooSmallCapacityIsAnError) { EXPECT_THROW(events::NoiseFloorMeter(4), core::Error); }

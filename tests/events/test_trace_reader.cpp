@@ -39,7 +39,7 @@ std::string error_of(const fs::path& p, const events::TraceColumns& c = {}) {
 
 }  // namespace
 
-TEST(TraceReader, MdTraceByNamesWithActivityAndStep) {
+TEST(EventsTraceReader, MdTraceByNamesWithActivityAndStep) {
   const auto d = temp_dir("md");
   write(d / "trace.csv",
         "t,strain,sigma_xy,kinetic,step\r\n0,0,0.5,1e-3,0\r\n1,0.01,0.25,2e-3,100\r\n\r\n2,0.02,0.125,4e-3,200");
@@ -59,7 +59,7 @@ TEST(TraceReader, MdTraceByNamesWithActivityAndStep) {
   EXPECT_EQ(ts.rows(), 3u);
 }
 
-TEST(TraceReader, PtAndStackFilesAndTheStopTraceFallback) {
+TEST(EventsTraceReader, PtAndStackFilesAndTheStopTraceFallback) {
   const auto d = temp_dir("stack");
   write(d / "stop_trace_aging.csv", "t,sigma,max_rate,margin\n0,1,0.5,0.1\n1,0.9,0.7,0.1\n");
   EXPECT_EQ(events::trace_path(d), d / "stop_trace_aging.csv");
@@ -79,7 +79,7 @@ TEST(TraceReader, PtAndStackFilesAndTheStopTraceFallback) {
   EXPECT_THROW(events::trace_path(empty), core::Error);
 }
 
-TEST(TraceReader, ChunksOfALargeFileGiveEveryRowExactly) {
+TEST(EventsTraceReader, ChunksOfALargeFileGiveEveryRowExactly) {
   const auto d = temp_dir("big");
   const std::size_t n = 60000;  // ~2.5 MB: lines cross the 1 MiB chunks
   {
@@ -99,7 +99,7 @@ TEST(TraceReader, ChunksOfALargeFileGiveEveryRowExactly) {
   EXPECT_TRUE(exact);
 }
 
-TEST(TraceReader, BadFilesNameTheProblem) {
+TEST(EventsTraceReader, BadFilesNameTheProblem) {
   const auto d = temp_dir("bad");
   write(d / "a.csv", "t,strain,stress\n0,0,1\n");
   EXPECT_NE(error_of(d / "a.csv").find("no column 'sigma' or 'sigma_xy'"), std::string::npos);
