@@ -71,6 +71,7 @@ void register_md_ratemap(CLI::App* md_group);
 //! The md protocol commands; each returns (its name, its defaults text) for `md defaults NAME`.
 std::pair<std::string, std::string> register_md_ratestep(CLI::App* md_group);
 void register_compare(CLI::App& app);
+void register_events(CLI::App& app);
 
 //! The demo: a list of agingshear command lines run in order, each writing under runs/demo/.
 //! Each tier appends its own steps in its demo_steps_* function.
