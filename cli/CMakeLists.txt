@@ -8,6 +8,7 @@ add_executable(agingshear
   md_commands.cpp
   md_flowcurve.cpp
   md_ratemap.cpp
+  md_movie.cpp
   compare_commands.cpp)
 target_link_libraries(agingshear PRIVATE aging core pt_model layer_stack md compare
   CLI11::CLI11 agingshear_warnings)

@@ -65,6 +65,7 @@ void register_stack(CLI::App& app);
 void register_md(CLI::App& app);
 void register_md_flowcurve(CLI::App* md_group);
 void register_md_ratemap(CLI::App* md_group);
+void register_md_movie(CLI::App* md_group);
 void register_compare(CLI::App& app);
 
 //! The demo: a list of agingshear command lines run in order, each writing under runs/demo/.

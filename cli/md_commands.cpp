@@ -326,6 +326,7 @@ void register_md(CLI::App& app) {
 
   register_md_flowcurve(group);
   register_md_ratemap(group);
+  register_md_movie(group);
 
   add_print_defaults(group, "md", md::default_toml());
 }

@@ -64,10 +64,14 @@ void run_md_ratemap(RunOptions opt, const std::string& in) {
   for (double w : spec.windows) maps.push_back(md::rate_map(snaps, md::window_first(snaps, w), w));
   const md::RateProfile prof = md::rate_profile(snaps, spec.skip_strain, spec.band_threshold);
   const double gdot = snaps.back().rate;
+  // The age of the band: the last snapshot's disks in the profile's sliding rows against the rest.
+  const md::Snapshot last = md::read_xyz(files.back());
+  const md::BandAge age = md::band_age(last, prof.local, gdot, spec.band_threshold);
 
   RunContext run("md ratemap", ratemap_defaults(), opt);
   auto& info = run.info;
-  std::vector<std::string> plot_args = {run.file("windows.csv").string(), run.file("ratemap.png").string()};
+  std::vector<std::string> plot_args = {run.file("windows.csv").string(), run.file("ratemap.png").string(),
+                                        "--disks", run.file("disks.csv").string()};
   core::CsvWriter wc(run.file("windows.csv"), {"window", "strain_start", "strain_end", "snapshots", "step_start",
                                                "step_end", "uniformity", "cv", "mean_rate_over_gdot", "empty_cells"});
   nlohmann::json jw = nlohmann::json::array();
@@ -98,6 +102,14 @@ void run_md_ratemap(RunOptions opt, const std::string& in) {
   for (std::size_t k = 0; k < prof.u.size(); ++k)
     pr.row({double(k), (double(k) + 0.5) / double(prof.u.size()), prof.u[k], prof.local[k]});
   pr.commit();
+  core::CsvWriter dk(run.file("disks.csv"), {"id", "x", "y", "radius", "g_tot", "tracer", "in_band"});
+  for (std::size_t i = 0; i < last.particles.size(); ++i) {
+    double x = last.particles.x[i], y = last.particles.y[i], vx = 0.0, sx = 0.0, sy = 0.0;
+    last.box.wrap(x, y, vx, sx, sy);
+    dk.row({double(last.particles.id.empty() ? i : last.particles.id[i]), x, y, last.particles.radius[i],
+            last.g_tot.empty() ? 0.0 : last.g_tot[i], double(last.particles.tracer[i]), double(age.in_band[i])});
+  }
+  dk.commit();
   info.result("in", dir.string());
   info.result("snapshots", files.size());
   info.result("rate", gdot);
@@ -109,11 +121,20 @@ void run_md_ratemap(RunOptions opt, const std::string& in) {
   info.result("band_width", prof.band.width);
   info.result("band_centre", prof.band.centre);
   info.result("band_rate", prof.band.rate);
+  info.result("band_age_step", last.step);
+  info.result("band_age_strain", last.strain);
+  info.result("band_age_inside", age.inside);
+  info.result("band_age_outside", age.outside);
+  info.result("g_tot_inside", age.g_inside);
+  info.result("g_tot_outside", age.g_outside);
+  info.result("g_tot_ratio", age.ratio);
   run.plot("md_ratemap.py", plot_args);
   run.finish("md ratemap: " + std::to_string(files.size()) + " snapshots; profile over " + std::to_string(prof.count) +
              ": band share " + core::format_short(prof.band.share, 3) + ", width " +
              core::format_short(prof.band.width, 3) + " diameters, centre " + core::format_short(prof.band.centre, 3) +
-             ", inner rate " + core::format_short(prof.band.rate, 3) + " -> " + run.out.string());
+             ", inner rate " + core::format_short(prof.band.rate, 3) + "; G_tot inside / outside the band " +
+             core::format_short(age.ratio, 3) + " (" + std::to_string(age.inside) + " / " +
+             std::to_string(age.outside) + " disks, last snapshot) -> " + run.out.string());
 }
 
 }  // namespace
@@ -121,7 +142,7 @@ void run_md_ratemap(RunOptions opt, const std::string& in) {
 void register_md_ratemap(CLI::App* group) {
   auto* rm = group->add_subcommand(
       "ratemap", "Local strain rate on a grid from an md shear run's snapshots, per strain window ([ratemap]): "
-                 "ratemap_<k>.csv, windows.csv, profile.csv, ratemap.png (default --out: RUN/ratemap)");
+                 "ratemap_<k>.csv, windows.csv, profile.csv, disks.csv, ratemap.png (default --out: RUN/ratemap)");
   auto opt = add_run_options(rm, "");
   auto in = std::make_shared<std::string>();
   rm->add_option("--in", *in, "An md shear run folder holding snap_<step>.xyz")->required();

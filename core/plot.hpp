@@ -19,6 +19,9 @@ bool plot(const std::string& script, const std::vector<std::string>& args);
 //! Switches figures on or off for the process (every run command's --no-plot).
 void set_plots_enabled(bool on);
 bool plots_enabled();
+//! Empty when python3 with matplotlib can draw, otherwise why not (for tools whose output is a
+//! figure and must refuse before writing anything, such as md movie).
+std::string plotting_problem();
 //! The plots directory in use.
 std::filesystem::path plots_dir();
 

@@ -15,6 +15,7 @@ add_library(md
   src/flowcurve.cpp
   src/flowcurve_sweep.cpp
   src/ratemap.cpp
+  src/movie.cpp
   src/config.cpp)
 target_include_directories(md PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(md PUBLIC aging core PRIVATE agingshear_warnings)

@@ -33,3 +33,33 @@ def save(fig, path):
 def usage(n, text):
     if len(sys.argv) < n + 1:
         sys.exit("usage: " + sys.argv[0] + " " + text)
+
+
+def read_xyz(path):
+    """Reads the first frame of an agingshear extended XYZ file: a dict with the box (lx, ly,
+    offset), time, step, strain, rate and per-disk numpy arrays x, y, radius, vx, vy, g_tot,
+    tracer, id (columns the file lacks are zeros)."""
+    import numpy as np
+    with open(path) as f:
+        n = int(f.readline())
+        comment = f.readline()
+        rows = [f.readline().split() for _ in range(n)]
+    lat = [float(v) for v in comment.split('Lattice="')[1].split('"')[0].split()]
+    props = comment.split("Properties=")[1].split()[0].split(":")
+    col, k = {}, 0
+    for i in range(0, len(props), 3):
+        col[props[i]] = k
+        k += int(props[i + 2])
+    out = {"n": n, "lx": lat[0], "offset": lat[3], "ly": lat[4]}
+    for key in ("Time", "Step", "Strain", "Rate"):
+        v = comment.split(key + "=")[1].split()[0] if key + "=" in comment else "0"
+        out[key.lower()] = float(v)
+    table = np.array([r[1:] for r in rows], dtype=float) if n else np.zeros((0, k - 1))
+
+    def column(name, offset=0):
+        return table[:, col[name] - 1 + offset] if name in col else np.zeros(n)
+    out["x"], out["y"] = column("pos"), column("pos", 1)
+    out["vx"], out["vy"] = column("velo"), column("velo", 1)
+    out["radius"], out["g_tot"] = column("radius"), column("g_tot")
+    out["tracer"], out["id"] = column("tracer").astype(int), column("id").astype(int)
+    return out

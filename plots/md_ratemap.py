@@ -2,8 +2,12 @@
 per strain window, in units of gdot, with a diverging colour map centred on 0 (red: faster than
 the row below, blue: slower; white cells had no disk). The title gives the window's strain range,
 its snapshots and the uniformity index (participation: 1 for uniform flow).
+With --disks DISKS.csv (id,x,y,radius,g_tot,tracer,in_band: the window's last snapshot), one row
+per window: the heat map left and, right, the disks with their true radii coloured by G_tot, the
+tracers (the disks on x = L_x/2 when the shear started) in black, as the paper's foto2 / foto3;
+ticks on the right edge mark the rows counted as the band (in_band).
 
-usage: md_ratemap.py WINDOWS.csv OUT.png RATEMAP_0.csv [RATEMAP_1.csv ...]
+usage: md_ratemap.py WINDOWS.csv OUT.png [--disks DISKS.csv] RATEMAP_0.csv [RATEMAP_1.csv ...]
 """
 import math
 import os
@@ -12,15 +16,55 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from common import plt, read_csv, save, usage  # noqa: E402
 
-usage(3, "WINDOWS.csv OUT.png RATEMAP_0.csv [RATEMAP_1.csv ...]")
+usage(3, "WINDOWS.csv OUT.png [--disks DISKS.csv] RATEMAP_0.csv [RATEMAP_1.csv ...]")
 win = read_csv(sys.argv[1])
-maps = [read_csv(p) for p in sys.argv[3:]]
+rest = sys.argv[3:]
+disks = None
+if len(rest) >= 2 and rest[0] == "--disks":
+    disks = read_csv(rest[1])
+    rest = rest[2:]
+maps = [read_csv(p) for p in rest]
 n = len(maps)
-cols = min(n, 4)
-rows = int(math.ceil(n / cols))
+if disks is not None:
+    cols, rows = 2, n
+else:
+    cols = min(n, 4)
+    rows = int(math.ceil(n / cols))
 fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.0 * rows), squeeze=False)
+
+
+def draw_disks(ax, d, lx, ly):
+    """The snapshot's disks, true radii, coloured by G_tot; tracers black; the band's extent."""
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.colors import Normalize
+    g = d["g_tot"]
+    gmax = max(g) if g and max(g) > 0 else 1.0
+    norm = Normalize(0.0, gmax)
+    cmap = plt.get_cmap("viridis")
+    colours = [(0.0, 0.0, 0.0, 1.0) if t else cmap(norm(v)) for v, t in zip(g, d["tracer"])]
+    diam = [2.0 * r for r in d["radius"]]
+    ec = EllipseCollection(diam, diam, [0.0] * len(diam), units="xy", offsets=list(zip(d["x"], d["y"])),
+                           offset_transform=ax.transData, linewidths=0, facecolors=colours)
+    ax.add_collection(ec)
+    ax.set_xlim(0, lx)
+    ax.set_ylim(0, ly)
+    ax.set_aspect("equal")
+    ys = [y for y, b in zip(d["y"], d["in_band"]) if b]
+    if ys:
+        ax.plot([lx] * len(ys), ys, ls="none", marker="_", ms=6, color="red", clip_on=False)
+    from matplotlib.cm import ScalarMappable
+    fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=ax, fraction=0.046, pad=0.04, label=r"$G_{tot}$")
+    gi = [v for v, b in zip(g, d["in_band"]) if b]
+    go = [v for v, b in zip(g, d["in_band"]) if not b]
+    ratio = (sum(gi) / len(gi)) / (sum(go) / len(go)) if gi and go and sum(go) > 0 else float("nan")
+    ax.set_title("last snapshot: G$_{tot}$, tracers black\nband (red ticks) / outside mean G$_{tot}$: %.3g"
+                 % ratio, fontsize=9)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+
+
 for k, m in enumerate(maps):
-    ax = axes[k // cols][k % cols]
+    ax = axes[k][0] if disks is not None else axes[k // cols][k % cols]
     nx = int(max(m["ix"])) + 1
     ny = int(max(m["iy"])) + 1
     grid = [[float("nan")] * nx for _ in range(ny)]
@@ -39,6 +83,9 @@ for k, m in enumerate(maps):
                     int(win["snapshots"][k]), win["uniformity"][k]), fontsize=9)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
-for k in range(n, rows * cols):
-    axes[k // cols][k % cols].axis("off")
+    if disks is not None:
+        draw_disks(axes[k][1], disks, lx, ly)
+if disks is None:
+    for k in range(n, rows * cols):
+        axes[k // cols][k % cols].axis("off")
 save(fig, sys.argv[2])

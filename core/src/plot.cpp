@@ -45,6 +45,11 @@ bool g_plots_enabled = true;
 void set_plots_enabled(bool on) { g_plots_enabled = on; }
 bool plots_enabled() { return g_plots_enabled; }
 
+std::string plotting_problem() {
+  const char* why = plotting_unavailable();
+  return why ? why : "";
+}
+
 std::filesystem::path plots_dir() {
   if (const char* env = std::getenv("AGINGSHEAR_PLOTS")) return env;
   return source_dir() / "plots";

@@ -153,4 +153,36 @@ RateProfile rate_profile(const std::vector<BinnedSnapshot>& snaps, double skip_s
   return p;
 }
 
+BandAge band_age(const Snapshot& s, const std::vector<double>& local, double rate, double threshold) {
+  BandAge a;
+  const Particles& p = s.particles;
+  const std::size_t n = local.size();
+  a.in_band.assign(p.size(), 0);
+  double sum_in = 0.0, sum_out = 0.0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (n == 0 || s.g_tot.size() != p.size()) {
+    a.g_inside = a.g_outside = a.ratio = nan;
+    return a;
+  }
+  const double h = s.box.ly / double(n), cut = threshold * rate;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double x = p.x[i], y = p.y[i], vx = p.vx[i], sx = 0.0, sy = 0.0;
+    s.box.wrap(x, y, vx, sx, sy);
+    const long long face = std::llround(y / h) - 1;  // the nearest row boundary, periodic
+    const std::size_t k = std::size_t(((face % (long long)n) + (long long)n) % (long long)n);
+    if (local[k] > cut) {
+      a.in_band[i] = 1;
+      ++a.inside;
+      sum_in += s.g_tot[i];
+    } else {
+      ++a.outside;
+      sum_out += s.g_tot[i];
+    }
+  }
+  a.g_inside = a.inside ? sum_in / double(a.inside) : nan;
+  a.g_outside = a.outside ? sum_out / double(a.outside) : nan;
+  a.ratio = (a.inside && a.outside && a.g_outside != 0.0) ? a.g_inside / a.g_outside : nan;
+  return a;
+}
+
 }  // namespace md

@@ -123,3 +123,43 @@ TEST(RateMap, EmptyCellsGiveNoRate) {
   EXPECT_TRUE(std::isnan(m.rate[1 + nx * 2]));
   EXPECT_NEAR(m.uniformity, 1.0, 1e-12);
 }
+
+// The band of BandGivesItsBandMeasures (the boundaries between rows 3|4 and 4|5 slide) in a
+// snapshot whose disks near those boundaries have G_tot = 1 and all others G_tot = 4: the disks
+// nearest a sliding boundary are the inside ones, ratio 1/4; the periodic images count too.
+TEST(RateMap, BandAgeComparesTheSlidingRowsWithTheRest) {
+  const int ny = 10;
+  const double h = kLy / ny;
+  std::vector<double> local(ny, 0.0);
+  local[3] = local[4] = 5.0 * kRate;  // the rates at y = 4 h and 5 h
+  md::Snapshot s;
+  s.box.lx = kLx, s.box.ly = kLy, s.box.rate = kRate;
+  std::vector<double> ys, gs;
+  for (int k = 0; k < ny; ++k)
+    for (double dy : {-0.3, 0.2}) {  // two disks near each boundary y = (k + 1) h
+      ys.push_back((k + 1 + dy) * h);
+      gs.push_back(k == 3 || k == 4 ? 1.0 : 4.0);
+    }
+  ys.push_back(-0.2 * h), gs.push_back(4.0);          // an image below: nearest the top boundary, 9
+  ys.push_back(kLy + 4.9 * h), gs.push_back(1.0);     // an image above: nearest y = 5 h, inside
+  s.particles.resize(ys.size());
+  for (std::size_t i = 0; i < ys.size(); ++i) {
+    s.particles.x[i] = 0.37 * kLx, s.particles.y[i] = ys[i], s.particles.radius[i] = 0.5;
+  }
+  s.g_tot = gs;
+  const auto a = md::band_age(s, local, kRate, 0.5);
+  EXPECT_EQ(a.inside, 5u);
+  EXPECT_EQ(a.outside, 17u);
+  EXPECT_NEAR(a.g_inside, 1.0, 1e-12);
+  EXPECT_NEAR(a.g_outside, 4.0, 1e-12);
+  EXPECT_NEAR(a.ratio, 0.25, 1e-12);
+  ASSERT_EQ(a.in_band.size(), ys.size());
+  EXPECT_EQ(a.in_band[6], 1);  // (4 - 0.3) h: nearest y = 4 h
+  EXPECT_EQ(a.in_band[5], 0);  // (3 + 0.2) h: nearest y = 3 h
+  EXPECT_EQ(a.in_band.back(), 1);
+  // Uniform flow: every row slides, nothing is outside, no ratio.
+  const auto u = md::band_age(s, std::vector<double>(ny, kRate), kRate, 0.5);
+  EXPECT_EQ(u.outside, 0u);
+  EXPECT_TRUE(std::isnan(u.ratio));
+  EXPECT_TRUE(std::isnan(u.g_outside));
+}
