@@ -66,7 +66,8 @@ void run_md_ratemap(RunOptions opt, const std::string& in) {
   const double gdot = snaps.back().rate;
   // The age of the band: the last snapshot's disks in the profile's sliding rows against the rest.
   const md::Snapshot last = md::read_xyz(files.back());
-  const md::BandAge age = md::band_age(last, prof.local, gdot, spec.band_threshold);
+  const md::BandAge age = md::band_age(last, md::sliding_rows(prof.local, gdot, spec.band_threshold));
+  const md::BandAge core_age = md::band_age(last, md::band_core(prof.local, gdot, spec.band_threshold));
 
   RunContext run("md ratemap", ratemap_defaults(), opt);
   auto& info = run.info;
@@ -102,12 +103,13 @@ void run_md_ratemap(RunOptions opt, const std::string& in) {
   for (std::size_t k = 0; k < prof.u.size(); ++k)
     pr.row({double(k), (double(k) + 0.5) / double(prof.u.size()), prof.u[k], prof.local[k]});
   pr.commit();
-  core::CsvWriter dk(run.file("disks.csv"), {"id", "x", "y", "radius", "g_tot", "tracer", "in_band"});
+  core::CsvWriter dk(run.file("disks.csv"), {"id", "x", "y", "radius", "g_tot", "tracer", "in_band", "in_core"});
   for (std::size_t i = 0; i < last.particles.size(); ++i) {
     double x = last.particles.x[i], y = last.particles.y[i], vx = 0.0, sx = 0.0, sy = 0.0;
     last.box.wrap(x, y, vx, sx, sy);
     dk.row({double(last.particles.id.empty() ? i : last.particles.id[i]), x, y, last.particles.radius[i],
-            last.g_tot.empty() ? 0.0 : last.g_tot[i], double(last.particles.tracer[i]), double(age.in_band[i])});
+            last.g_tot.empty() ? 0.0 : last.g_tot[i], double(last.particles.tracer[i]), double(age.in_band[i]),
+            double(core_age.in_band[i])});
   }
   dk.commit();
   info.result("in", dir.string());
@@ -128,13 +130,18 @@ void run_md_ratemap(RunOptions opt, const std::string& in) {
   info.result("g_tot_inside", age.g_inside);
   info.result("g_tot_outside", age.g_outside);
   info.result("g_tot_ratio", age.ratio);
+  info.result("band_core_inside", core_age.inside);
+  info.result("g_tot_core", core_age.g_inside);
+  info.result("g_tot_outside_core", core_age.g_outside);
+  info.result("g_tot_ratio_core", core_age.ratio);
   run.plot("md_ratemap.py", plot_args);
   run.finish("md ratemap: " + std::to_string(files.size()) + " snapshots; profile over " + std::to_string(prof.count) +
              ": band share " + core::format_short(prof.band.share, 3) + ", width " +
              core::format_short(prof.band.width, 3) + " diameters, centre " + core::format_short(prof.band.centre, 3) +
              ", inner rate " + core::format_short(prof.band.rate, 3) + "; G_tot inside / outside the band " +
              core::format_short(age.ratio, 3) + " (" + std::to_string(age.inside) + " / " +
-             std::to_string(age.outside) + " disks, last snapshot) -> " + run.out.string());
+             std::to_string(age.outside) + " disks, last snapshot; " + core::format_short(core_age.ratio, 3) +
+             " for its connected core, " + std::to_string(core_age.inside) + " disks) -> " + run.out.string());
 }
 
 }  // namespace

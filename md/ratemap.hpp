@@ -68,16 +68,22 @@ struct RateProfile {
 //! naming ratemap.skip_strain if there are none.
 RateProfile rate_profile(const std::vector<BinnedSnapshot>& snaps, double skip_strain, double threshold);
 
+//! The row boundaries of a profile (local[k]: the rate between rows k and k+1, at y = (k+1) h,
+//! h = L_y / n) that slide: local[k] > threshold * gdot (those band_measures counts), 1 each.
+std::vector<std::uint8_t> sliding_rows(const std::vector<double>& local, double rate, double threshold);
+//! Of those, the one connected run (periodic in y) that holds the fastest boundary: the band
+//! itself, without the isolated rows whose mean rate passes the threshold by noise.
+std::vector<std::uint8_t> band_core(const std::vector<double>& local, double rate, double threshold);
+
 //! The age of the band against the rest in one snapshot: disk i is assigned to the nearest row
-//! boundary of the profile, k = round(y_i / h) - 1 mod n (h = L_y / n; local[k] is the rate
-//! between rows k and k+1, at y = (k + 1) h), and is inside the band when local[k] > threshold
-//! * gdot (the rows band_measures counts as sliding). NaN means where a side has no disk.
+//! boundary, k = round(y_i / h) - 1 mod n, and is inside when rows[k] is 1 (rows from
+//! sliding_rows or band_core). The means are NaN where a side has no disk.
 struct BandAge {
-  std::size_t inside = 0, outside = 0;  //!< disks in sliding rows, in the others
+  std::size_t inside = 0, outside = 0;  //!< disks inside the band, outside
   double g_inside = 0.0, g_outside = 0.0;  //!< mean G_tot of each (NaN when empty)
   double ratio = 0.0;                      //!< g_inside / g_outside (NaN when undefined)
   std::vector<std::uint8_t> in_band;       //!< per disk (in the snapshot's order): 1 inside
 };
-BandAge band_age(const Snapshot& s, const std::vector<double>& local, double rate, double threshold);
+BandAge band_age(const Snapshot& s, const std::vector<std::uint8_t>& rows);
 
 }  // namespace md

@@ -2,10 +2,11 @@
 per strain window, in units of gdot, with a diverging colour map centred on 0 (red: faster than
 the row below, blue: slower; white cells had no disk). The title gives the window's strain range,
 its snapshots and the uniformity index (participation: 1 for uniform flow).
-With --disks DISKS.csv (id,x,y,radius,g_tot,tracer,in_band: the window's last snapshot), one row
+With --disks DISKS.csv (id,x,y,radius,g_tot,tracer,in_band,in_core: the window's last snapshot), one row
 per window: the heat map left and, right, the disks with their true radii coloured by G_tot, the
 tracers (the disks on x = L_x/2 when the shear started) in black, as the paper's foto2 / foto3;
-ticks on the right edge mark the rows counted as the band (in_band).
+ticks on the right edge mark the rows counted as the band: red the sliding rows (in_band), orange
+the band's connected core (in_core).
 
 usage: md_ratemap.py WINDOWS.csv OUT.png [--disks DISKS.csv] RATEMAP_0.csv [RATEMAP_1.csv ...]
 """
@@ -49,16 +50,24 @@ def draw_disks(ax, d, lx, ly):
     ax.set_xlim(0, lx)
     ax.set_ylim(0, ly)
     ax.set_aspect("equal")
-    ys = [y for y, b in zip(d["y"], d["in_band"]) if b]
-    if ys:
-        ax.plot([lx] * len(ys), ys, ls="none", marker="_", ms=6, color="red", clip_on=False)
+    for key, colour, dx in (("in_band", "red", 1.0), ("in_core", "darkorange", 2.2)):
+        if key not in d:
+            continue
+        ys = [y for y, b in zip(d["y"], d[key]) if b]
+        if ys:
+            ax.plot([lx + dx] * len(ys), ys, ls="none", marker="_", ms=5, color=colour, clip_on=False)
     from matplotlib.cm import ScalarMappable
-    fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=ax, fraction=0.046, pad=0.04, label=r"$G_{tot}$")
-    gi = [v for v, b in zip(g, d["in_band"]) if b]
-    go = [v for v, b in zip(g, d["in_band"]) if not b]
-    ratio = (sum(gi) / len(gi)) / (sum(go) / len(go)) if gi and go and sum(go) > 0 else float("nan")
-    ax.set_title("last snapshot: G$_{tot}$, tracers black\nband (red ticks) / outside mean G$_{tot}$: %.3g"
-                 % ratio, fontsize=9)
+    fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=ax, fraction=0.046, pad=0.08, label=r"$G_{tot}$")
+
+    def ratio(key):
+        if key not in d:
+            return float("nan")
+        gi = [v for v, b in zip(g, d[key]) if b]
+        go = [v for v, b in zip(g, d[key]) if not b]
+        return (sum(gi) / len(gi)) / (sum(go) / len(go)) if gi and go and sum(go) > 0 else float("nan")
+    ax.set_title("last snapshot: G$_{tot}$, tracers black; mean G$_{tot}$ inside / outside:\n"
+                 "sliding rows (red) %.3g, band core (orange) %.3g" % (ratio("in_band"), ratio("in_core")),
+                 fontsize=8)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
 

@@ -153,10 +153,29 @@ RateProfile rate_profile(const std::vector<BinnedSnapshot>& snaps, double skip_s
   return p;
 }
 
-BandAge band_age(const Snapshot& s, const std::vector<double>& local, double rate, double threshold) {
+std::vector<std::uint8_t> sliding_rows(const std::vector<double>& local, double rate, double threshold) {
+  std::vector<std::uint8_t> m(local.size(), 0);
+  for (std::size_t k = 0; k < local.size(); ++k) m[k] = local[k] > threshold * rate ? 1 : 0;
+  return m;
+}
+
+std::vector<std::uint8_t> band_core(const std::vector<double>& local, double rate, double threshold) {
+  const std::vector<std::uint8_t> slide = sliding_rows(local, rate, threshold);
+  const std::size_t n = local.size();
+  std::vector<std::uint8_t> core(n, 0);
+  if (n == 0) return core;
+  const std::size_t top = std::size_t(std::max_element(local.begin(), local.end()) - local.begin());
+  if (!slide[top]) return core;
+  core[top] = 1;
+  for (std::size_t k = (top + 1) % n; slide[k] && !core[k]; k = (k + 1) % n) core[k] = 1;
+  for (std::size_t k = (top + n - 1) % n; slide[k] && !core[k]; k = (k + n - 1) % n) core[k] = 1;
+  return core;
+}
+
+BandAge band_age(const Snapshot& s, const std::vector<std::uint8_t>& rows) {
   BandAge a;
   const Particles& p = s.particles;
-  const std::size_t n = local.size();
+  const std::size_t n = rows.size();
   a.in_band.assign(p.size(), 0);
   double sum_in = 0.0, sum_out = 0.0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -164,13 +183,13 @@ BandAge band_age(const Snapshot& s, const std::vector<double>& local, double rat
     a.g_inside = a.g_outside = a.ratio = nan;
     return a;
   }
-  const double h = s.box.ly / double(n), cut = threshold * rate;
+  const double h = s.box.ly / double(n);
   for (std::size_t i = 0; i < p.size(); ++i) {
     double x = p.x[i], y = p.y[i], vx = p.vx[i], sx = 0.0, sy = 0.0;
     s.box.wrap(x, y, vx, sx, sy);
     const long long face = std::llround(y / h) - 1;  // the nearest row boundary, periodic
     const std::size_t k = std::size_t(((face % (long long)n) + (long long)n) % (long long)n);
-    if (local[k] > cut) {
+    if (rows[k]) {
       a.in_band[i] = 1;
       ++a.inside;
       sum_in += s.g_tot[i];

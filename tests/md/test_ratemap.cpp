@@ -147,7 +147,7 @@ TEST(RateMap, BandAgeComparesTheSlidingRowsWithTheRest) {
     s.particles.x[i] = 0.37 * kLx, s.particles.y[i] = ys[i], s.particles.radius[i] = 0.5;
   }
   s.g_tot = gs;
-  const auto a = md::band_age(s, local, kRate, 0.5);
+  const auto a = md::band_age(s, md::sliding_rows(local, kRate, 0.5));
   EXPECT_EQ(a.inside, 5u);
   EXPECT_EQ(a.outside, 17u);
   EXPECT_NEAR(a.g_inside, 1.0, 1e-12);
@@ -158,8 +158,20 @@ TEST(RateMap, BandAgeComparesTheSlidingRowsWithTheRest) {
   EXPECT_EQ(a.in_band[5], 0);  // (3 + 0.2) h: nearest y = 3 h
   EXPECT_EQ(a.in_band.back(), 1);
   // Uniform flow: every row slides, nothing is outside, no ratio.
-  const auto u = md::band_age(s, std::vector<double>(ny, kRate), kRate, 0.5);
+  const auto u = md::band_age(s, md::sliding_rows(std::vector<double>(ny, kRate), kRate, 0.5));
   EXPECT_EQ(u.outside, 0u);
   EXPECT_TRUE(std::isnan(u.ratio));
   EXPECT_TRUE(std::isnan(u.g_outside));
+}
+
+// The core of the band is the connected run of sliding boundaries through the fastest one
+// (periodic), without a sliding boundary elsewhere.
+TEST(RateMap, BandCoreIsTheConnectedRunThroughTheFastestBoundary) {
+  std::vector<double> local(10, 0.1 * kRate);
+  local[9] = 6.0 * kRate, local[0] = 2.0 * kRate, local[8] = 0.8 * kRate;  // a run across the boundary
+  local[4] = 0.9 * kRate;                                                  // noise above the threshold
+  EXPECT_EQ(md::sliding_rows(local, kRate, 0.5), (std::vector<std::uint8_t>{1, 0, 0, 0, 1, 0, 0, 0, 1, 1}));
+  EXPECT_EQ(md::band_core(local, kRate, 0.5), (std::vector<std::uint8_t>{1, 0, 0, 0, 0, 0, 0, 0, 1, 1}));
+  EXPECT_EQ(md::band_core(std::vector<double>(4, kRate), kRate, 0.5), (std::vector<std::uint8_t>{1, 1, 1, 1}));
+  EXPECT_EQ(md::band_core(std::vector<double>(3, 0.0), kRate, 0.5), (std::vector<std::uint8_t>{0, 0, 0}));
 }
