@@ -18,6 +18,7 @@ PACKAGES=(
   libeigen3-dev libgsl-dev libsundials-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  ffmpeg
 )
 JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 

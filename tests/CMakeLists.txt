@@ -25,3 +25,5 @@ add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_te
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_test.sh $<TARGET_FILE:agingshear>)
 # The MD protocols at a reduced size: files, resume without redoing finished points, bad input.
 add_test(NAME cli_md_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_protocols_test.sh $<TARGET_FILE:agingshear>)
+# md movie on a tiny run: an H.264 mp4, the first and last frames; bad input exits 2.
+add_test(NAME cli_md_movie COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_movie_test.sh $<TARGET_FILE:agingshear>)

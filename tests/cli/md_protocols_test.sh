@@ -74,6 +74,8 @@ check "windows.csv: a row per window" test "$(wc -l <"$tmp/rm/ratemap/windows.cs
 check "windows.csv starts window,strain_start,strain_end,snapshots" bash -c "head -1 '$tmp/rm/ratemap/windows.csv' | grep -q '^window,strain_start,strain_end,snapshots,'"
 check "profile.csv: a row per row" test "$(wc -l <"$tmp/rm/ratemap/profile.csv")" -eq 11
 check "run.json has the band share" bash -c "python3 -c \"import json; json.load(open('$tmp/rm/ratemap/run.json'))['results']['band_share']\""
+check "run.json has the G_tot ratio inside / outside the band" bash -c "python3 -c \"import json; r = json.load(open('$tmp/rm/ratemap/run.json'))['results']; r['g_tot_ratio']; r['g_tot_ratio_core']\""
+check "disks.csv: a row per disk of the last snapshot" bash -c "head -1 '$tmp/rm/ratemap/disks.csv' | grep -q '^id,x,y,radius,g_tot,tracer,in_band,in_core' && test \$(wc -l <'$tmp/rm/ratemap/disks.csv') -eq 101"
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   check "ratemap.png drawn" test -s "$tmp/rm/ratemap/ratemap.png"
 fi
