@@ -109,6 +109,8 @@ void run_md_flowcurve(const RunOptions& opt, const std::string& from) {
   std::vector<std::string> args = {run.file("flowcurve.csv").string(), run.file("flowcurve.png").string()};
   if (reference) args.push_back(run.file("flowcurve_noaging.csv").string());
   run.plot("md_flowcurve.py", args);
+  args[1] = run.file("vdw.png").string();  // the paper's vdw: the same data, its three regimes shaded
+  run.plot("md_vdw.py", args);
   run.finish("md flowcurve: " + std::to_string(total) + " points (" + std::to_string(sw.points_run) + " run now, " +
              std::to_string(sw.points_loaded) + " read back; " + std::to_string(converged) +
              " reached the sem target), " + core::format_short(steps * double(n) / std::max(wall, 1e-9) / 1e6, 3) +

@@ -63,3 +63,25 @@ def read_xyz(path):
     out["radius"], out["g_tot"] = column("radius"), column("g_tot")
     out["tracer"], out["id"] = column("tracer").astype(int), column("id").astype(int)
     return out
+
+
+def lever_rule(fc):
+    """The lever rule on an aged MD flow curve (columns rate, band_share, band_rate): the points
+    with a band (0.05 < share < 0.9), from the thinnest one (the highest rate among those within
+    5 % of the smallest share: delta* / L_y) up, are the branch where the band thins as the rate
+    falls; gdot_0 the median inner rate of that branch, gdot* = gdot_0 delta* / L_y, below which
+    the band cannot thin further. None when the branch has fewer than three points (with two, one
+    noisy profile sets gdot_0). Returns dict(gdot0, thinnest, gdot_star, branch = row indices)."""
+    band = sorted((i for i in range(len(fc["rate"])) if 0.05 < fc["band_share"][i] < 0.9),
+                  key=lambda i: fc["rate"][i])
+    if not band:
+        return None
+    thinnest = min(fc["band_share"][i] for i in band)
+    start = max(fc["rate"][i] for i in band if fc["band_share"][i] <= 1.05 * thinnest)
+    branch = [i for i in band if fc["rate"][i] >= start]
+    if len(branch) < 3:
+        return None
+    inner = sorted(fc["band_rate"][i] for i in branch)
+    mid = len(inner) // 2
+    gdot0 = inner[mid] if len(inner) % 2 else 0.5 * (inner[mid - 1] + inner[mid])
+    return {"gdot0": gdot0, "thinnest": thinnest, "gdot_star": gdot0 * thinnest, "branch": branch}

@@ -9,7 +9,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import plt, read_csv, save, usage  # noqa: E402
+from common import lever_rule, plt, read_csv, save, usage  # noqa: E402
 
 usage(2, "FLOWCURVE.csv OUT.png [NOAGING.csv]")
 main = read_csv(sys.argv[1])
@@ -42,23 +42,11 @@ ax = axes[2]
 for c, color, label in curves:
     order = sorted(range(len(c["rate"])), key=lambda i: c["rate"][i])
     ax.plot([c["rate"][i] for i in order], [c["band_share"][i] for i in order], "o-", color=color, label=label)
-# The lever rule on the aged curve: share = gdot / gdot_0 on the branch where the band thins as
-# the rate falls. The points with a band (0.05 < share < 0.9), from the thinnest one (the highest
-# rate among those within 5 % of the smallest share: delta* / L_y) up; gdot_0 the median inner
-# rate of that branch; gdot* = gdot_0 delta* / L_y, below which the band cannot thin further.
-# Drawn only when the branch has at least three points: with two, one noisy profile sets gdot_0.
-band = sorted((i for i in range(len(main["rate"])) if 0.05 < main["band_share"][i] < 0.9),
-              key=lambda i: main["rate"][i])
-branch = []
-if band:
-    thinnest = min(main["band_share"][i] for i in band)
-    start = max(main["rate"][i] for i in band if main["band_share"][i] <= 1.05 * thinnest)
-    branch = [i for i in band if main["rate"][i] >= start]
-if len(branch) >= 3:
-    inner = sorted(main["band_rate"][i] for i in branch)
-    mid = len(inner) // 2
-    gdot0 = inner[mid] if len(inner) % 2 else 0.5 * (inner[mid - 1] + inner[mid])
-    gstar = gdot0 * thinnest
+# The lever rule on the aged curve (common.lever_rule): share = gdot / gdot_0 on the branch where
+# the band thins as the rate falls; drawn only when that branch has at least three points.
+lever = lever_rule(main)
+if lever is not None:
+    gdot0, thinnest, gstar = lever["gdot0"], lever["thinnest"], lever["gdot_star"]
     lo, hi = min(main["rate"]), max(main["rate"])
     xs = [lo * (hi / lo) ** (k / 50) for k in range(51)]
     ax.plot([x for x in xs if x / gdot0 <= 1.05], [x / gdot0 for x in xs if x / gdot0 <= 1.05], "k--", lw=1,
