@@ -10,6 +10,7 @@ add_executable(agingshear
   md_ratestep.cpp
   md_flowcurve.cpp
   md_ratemap.cpp
+  md_movie.cpp
   compare_commands.cpp
   events_commands.cpp)
 target_link_libraries(agingshear PRIVATE aging core pt_model layer_stack md compare events

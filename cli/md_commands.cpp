@@ -193,6 +193,7 @@ void register_md(CLI::App& app) {
 
   register_md_flowcurve(group);
   register_md_ratemap(group);
+  register_md_movie(group);
   std::vector<std::pair<std::string, std::string>> tools;
   tools.push_back(register_md_ratestep(group));
 

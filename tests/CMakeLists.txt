@@ -28,3 +28,5 @@ add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_tes
 add_test(NAME cli_md_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_protocols_test.sh $<TARGET_FILE:agingshear>)
 # agingshear events: a PT trace catalogued, the trace files of the tiers, bad input.
 add_test(NAME cli_events COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/events_test.sh $<TARGET_FILE:agingshear>)
+# md movie on a tiny run: an H.264 mp4, the first and last frames; bad input exits 2.
+add_test(NAME cli_md_movie COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_movie_test.sh $<TARGET_FILE:agingshear>)
