@@ -168,12 +168,31 @@ bool run_protocol(const ProtocolCommand& cmd, const RunOptions& opt, const std::
     using md::ShearOutput::ShearOutput;
     const ProtocolCommand* cmd = nullptr;
     fs::path dir;
+    std::shared_ptr<md::ShearObserver> extra;
+    void sample(const md::Engine& eng, const md::Analysis& a) override {
+      if (extra) extra->sample(eng, a);
+      md::ShearOutput::sample(eng, a);
+    }
+    void snapshot(const md::Engine& eng) override {
+      if (extra) extra->snapshot(eng);
+      md::ShearOutput::snapshot(eng);
+    }
+    void checkpoint(const md::Engine& eng, const std::string& state) override {
+      if (extra) extra->checkpoint(eng, state);
+      md::ShearOutput::checkpoint(eng, state);
+    }
+    void unstable(const std::string& state) override {
+      if (extra) extra->unstable(state);
+      md::ShearOutput::unstable(state);
+    }
     void segment_done(const md::Engine& eng, std::size_t k) override {
+      if (extra) extra->segment_done(eng, k);
       if (cmd->on_segment) cmd->on_segment(eng, k, dir);
     }
   } files(out, cfg.to_toml(), opt.quiet, last, [&] { describe(false, false); }, cmd.tool);
   files.cmd = &cmd;
   files.dir = out;
+  if (cmd.observer) files.extra = cmd.observer(cfg, schedule, out, resume ? from_dir : fs::path{}, e.step_count());
   if (resume) {
     const fs::path earlier = from_dir / "trace.csv";
     const std::size_t kept = files.resume_trace(earlier, e.step_count());

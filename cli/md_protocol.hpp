@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,8 +45,16 @@ struct ProtocolCommand {
   std::vector<std::string> outputs;
   //! Analysis and figures of a finished run (run.json is written after it).
   std::function<void(ProtocolRun&)> after;
-  //! Called at the end of segment k with the state (e.g. md stop keeps the stop state).
+  //! Called at the end of segment k with the state, before its checkpoint (e.g. md stop keeps
+  //! the stop state).
   std::function<void(const md::Engine&, std::size_t k, const std::filesystem::path& out)> on_segment;
+  //! An extra observer of the run (e.g. md heal's windows): made with the configuration, the
+  //! schedule, the run's folder, the folder of the run it continues (empty for a new run) and
+  //! the step it continues from; its checkpoint() is called before the run's own files are.
+  std::function<std::shared_ptr<md::ShearObserver>(const core::Config&, const md::Schedule&,
+                                                   const std::filesystem::path& out,
+                                                   const std::filesystem::path& earlier, std::int64_t step)>
+      observer;
 };
 
 //! Runs (or resumes) the command: returns true when the run is finished.

@@ -14,6 +14,7 @@ add_library(md
   src/schedule.cpp
   src/profile.cpp
   src/ratestep.cpp
+  src/slow_drive.cpp
   src/shear_output.cpp
   src/flowcurve.cpp
   src/flowcurve_sweep.cpp

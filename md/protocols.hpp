@@ -76,7 +76,7 @@ class ShearObserver {
   virtual void checkpoint(const Engine&, const std::string& state) { (void)state; }
   //! Called on an instability with the last good state, before the error propagates.
   virtual void unstable(const std::string& last_good_state) { (void)last_good_state; }
-  //! md::run_schedule: segment k has ended (after its checkpoint).
+  //! md::run_schedule: segment k has ended (called just before the checkpoint at its end).
   virtual void segment_done(const Engine&, std::size_t k) { (void)k; }
 };
 

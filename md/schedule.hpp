@@ -7,8 +7,9 @@
 // another. Steps count from the start of the schedule; segment k covers the steps
 // [end_{k-1}, end_k). At a segment's first step the engine's rate is set (the Lees-Edwards
 // velocity jump changes at once; the disks' velocities are left as they are, as when a plate's
-// speed is changed) and aging is frozen or released. Each segment ends with a checkpoint, so an
-// interrupted schedule resumes at a segment boundary or at its last periodic checkpoint.
+// speed is changed) and aging is frozen or released. Each segment ends with a checkpoint, just
+// after the observer's segment_done, so an interrupted schedule resumes at a segment boundary
+// or at its last periodic checkpoint.
 #pragma once
 
 #include <cstdint>

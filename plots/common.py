@@ -85,3 +85,31 @@ def lever_rule(fc):
     mid = len(inner) // 2
     gdot0 = inner[mid] if len(inner) % 2 else 0.5 * (inner[mid - 1] + inner[mid])
     return {"gdot0": gdot0, "thinnest": thinnest, "gdot_star": gdot0 * thinnest, "branch": branch}
+
+
+def draw_disks(ax, snap, vmax=None, tracers="black", cmap="viridis"):
+    """Draws the disks of a read_xyz() snapshot with their true radii, coloured by G_tot on
+    [0, vmax] (vmax None: the snapshot's largest), tracers filled with `tracers` (None: coloured
+    as the rest); returns the collection (for a colour bar)."""
+    import numpy as np
+    from matplotlib.collections import EllipseCollection
+    d = 2.0 * snap["radius"]
+    xy = np.column_stack([snap["x"], snap["y"]])
+    coll = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=xy,
+                             offset_transform=ax.transData, cmap=cmap, linewidths=0)
+    coll.set_array(snap["g_tot"])
+    top = vmax if vmax else (float(np.max(snap["g_tot"])) if snap["n"] else 1.0)
+    coll.set_clim(0.0, top if top > 0 else 1.0)
+    ax.add_collection(coll)
+    if tracers and snap["n"]:
+        t = snap["tracer"] == 1
+        if t.any():
+            ax.add_collection(EllipseCollection(d[t], d[t], np.zeros(int(t.sum())), units="xy", offsets=xy[t],
+                                                offset_transform=ax.transData, facecolors=tracers,
+                                                linewidths=0))
+    ax.set_xlim(0, snap["lx"])
+    ax.set_ylim(0, snap["ly"])
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    return coll

@@ -29,6 +29,24 @@ std::size_t segment_at(const Schedule& s, double dt, std::int64_t step) {
   return k;
 }
 
+namespace {
+// Forwards to the caller's observer; at the segment's last step, segment_done comes just before
+// the checkpoint there, so what it adds is written with that checkpoint.
+struct SegmentObserver : ShearObserver {
+  ShearObserver& obs;
+  std::size_t k;
+  std::int64_t end;
+  SegmentObserver(ShearObserver& o, std::size_t seg, std::int64_t end_step) : obs(o), k(seg), end(end_step) {}
+  void sample(const Engine& e, const Analysis& a) override { obs.sample(e, a); }
+  void snapshot(const Engine& e) override { obs.snapshot(e); }
+  void checkpoint(const Engine& e, const std::string& state) override {
+    if (e.step_count() == end) obs.segment_done(e, k);
+    obs.checkpoint(e, state);
+  }
+  void unstable(const std::string& last_good_state) override { obs.unstable(last_good_state); }
+};
+}  // namespace
+
 ShearEnd run_schedule(Engine& e, const Schedule& s, const ShearSpec& io, const aging::Aging& aging,
                       ShearObserver& obs) {
   const double dt = e.params().dt;
@@ -43,8 +61,8 @@ ShearEnd run_schedule(Engine& e, const Schedule& s, const ShearSpec& io, const a
     ShearSpec spec = io;
     spec.strain = 0.0;
     spec.time = double(ends[k]) * dt;  // target_steps gives llround(time / dt) = ends[k]
-    if (run_shear(e, spec, obs) == ShearEnd::stopped) return ShearEnd::stopped;
-    obs.segment_done(e, k);
+    SegmentObserver seg_obs(obs, k, ends[k]);
+    if (run_shear(e, spec, seg_obs) == ShearEnd::stopped) return ShearEnd::stopped;
   }
   return ShearEnd::done;
 }

@@ -1,0 +1,213 @@
+// cli/md_slow_drive.cpp -- `agingshear md heal` and `agingshear md stickslip`: a band made at
+// one rate, then a slow drive, measured window by window (md/slow_drive.hpp). md heal is the
+// paper's foto3_tanh (5e-5: the band heals), md stickslip its foto3 (5e-4: stick-slip in a
+// thin band, the stress drops catalogued by events/, the tracer lines around the largest slip).
+#include <iomanip>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "cli/md_protocol.hpp"
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+#include "core/format.hpp"
+#include "core/growing_csv.hpp"
+#include "core/plot.hpp"
+#include "core/progress.hpp"
+#include "events/catalogue.hpp"
+#include "events/config.hpp"
+#include "md/config.hpp"
+#include "md/io.hpp"
+#include "md/slow_drive.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cli {
+namespace {
+
+struct Variant {
+  std::string name;     // "heal" or "stickslip": the command and its section
+  std::string figure;   // the paper's figure
+  double rate, strain;  // the slow drive's defaults
+  std::string snapshot_every;
+  bool events;          // catalogue the drive's stress drops
+};
+
+const Variant kHeal{"heal", "foto3_tanh", 5e-5, 0.3, "75000", false};
+const Variant kStickSlip{"stickslip", "foto3", 5e-4, 0.2, "2000", true};
+
+std::string slow_drive_toml(const Variant& v) {
+  std::ostringstream s;
+  s << md::default_toml_with({{"snapshot_every", v.snapshot_every}, {"checkpoint_every", "0"}}) << "\n[" << v.name
+    << "]\n# md " << v.name << " (the paper's " << v.figure
+    << "): a band made at band_rate, then the slow drive at rate, measured in windows.\n"
+    << "band_rate = 0.005        # the rate that makes the band (md ratemap's aged case: share 0.085 at N = 3000)\n"
+    << "band_strain = 1.5        # its strain (0: the --from state is the banded one, e.g. a checkpoint)\n"
+    << "rate = " << core::format_short(v.rate) << std::string(18 - core::format_short(v.rate).size(), ' ')
+    << "# the slow drive (the paper's " << v.figure << ")\n"
+    << "strain = " << core::format_short(v.strain) << std::string(16 - core::format_short(v.strain).size(), ' ')
+    << "# strain of the slow drive\n"
+    << "window = 0.02            # strain of each window of the band measures (the paper's foto2 window)\n"
+    << "bins = 50                # rows of the velocity profile across L_y\n"
+    << "band_threshold = 0.5     # a row slides when its local rate exceeds this times gdot\n";
+  if (v.events) s << "\n" << events::default_toml();
+  return s.str();
+}
+
+md::SlowDriveSpec spec_from_config(const core::Config& cfg, const std::string& sec) {
+  md::SlowDriveSpec s;
+  s.band_rate = cfg.get_double(sec + ".band_rate");
+  s.band_strain = cfg.get_double(sec + ".band_strain");
+  s.rate = cfg.get_double(sec + ".rate");
+  s.strain = cfg.get_double(sec + ".strain");
+  s.window = cfg.get_double(sec + ".window");
+  s.bins = static_cast<int>(cfg.get_int(sec + ".bins"));
+  s.band_threshold = cfg.get_double(sec + ".band_threshold");
+  s.validate(sec);
+  return s;
+}
+
+const std::vector<std::string>& window_columns() {
+  static const std::vector<std::string> c = {
+      "segment", "drive", "rate", "step_start", "step_end", "t_start", "t_end", "strain_start", "strain_end",
+      "samples", "band_share", "band_sliding", "band_width", "band_centre", "band_rate", "g_inside",
+      "g_outside", "g_ratio"};
+  return c;
+}
+
+// windows.csv grows with the run (written at each checkpoint, continued on resume); the state at
+// the end of the band (the drive's start) is kept as start.xyz.
+class WindowFiles : public md::ShearObserver {
+ public:
+  WindowFiles(const md::Schedule& s, double dt, const md::SlowDriveSpec& spec, const fs::path& out,
+              const fs::path& earlier, std::int64_t step)
+      : csv_(out / "windows.csv", window_columns(), "step_end"),
+        windows_(s, dt, spec.bins, spec.band_threshold, [this](const md::BandWindow& w) { add(w); }),
+        schedule_(s), out_(out) {
+    if (!earlier.empty()) csv_.resume(earlier / "windows.csv", double(step));
+  }
+  void sample(const md::Engine& e, const md::Analysis& a) override { windows_.sample(e, a); }
+  void checkpoint(const md::Engine&, const std::string&) override { csv_.flush(); }
+  void unstable(const std::string&) override { csv_.flush(); }
+  void segment_done(const md::Engine& e, std::size_t k) override {
+    windows_.segment_done(e, k);
+    const bool last_band = schedule_[k].label == "band" && (k + 1 == schedule_.size() || schedule_[k + 1].label != "band");
+    if (last_band) {
+      std::ostringstream xyz;
+      md::write_xyz(xyz, e);
+      core::write_file_atomic(out_ / "start.xyz", xyz.str());
+    }
+  }
+
+ private:
+  void add(const md::BandWindow& w) {
+    csv_.add({double(w.segment), w.label == "drive" ? 1.0 : 0.0, w.rate, double(w.step_start), double(w.step_end),
+              w.t_start, w.t_end, w.strain_start, w.strain_end, double(w.samples), w.band.share, w.band.sliding,
+              w.band.width, w.band.centre, w.band.rate, w.g_inside, w.g_outside, w.g_ratio});
+  }
+  core::GrowingCsv csv_;
+  md::BandWindows windows_;
+  const md::Schedule& schedule_;
+  fs::path out_;
+};
+
+// The drive's stress drops (events/), written as events.csv.
+void catalogue_drops(ProtocolRun& run, std::int64_t drive_start) {
+  const core::CsvTable trace = core::read_csv(run.file("trace.csv"));
+  const auto t = trace.values("t"), sigma = trace.values("sigma_xy"), ke = trace.values("kinetic"),
+             step = trace.values("step");
+  std::vector<events::Sample> samples;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (step[i] >= double(drive_start)) samples.push_back({t[i], sigma[i], ke[i], std::int64_t(step[i])});
+  if (samples.size() < 8) {
+    core::warn("md stickslip: fewer than 8 samples in the drive; no catalogue");
+    return;
+  }
+  const events::Catalogue c = events::catalogue(samples, events::spec_from_config(run.cfg));
+  core::CsvWriter w(run.file("events.csv"), {"index", "t_start", "t_end", "duration", "sigma_start", "sigma_end",
+                                             "drop", "size", "step_start", "step_end", "activity_peak", "truncated"});
+  double largest = 0.0, sum = 0.0;
+  std::size_t at = 0;
+  for (const auto& ev : c.events) {
+    w.row({double(ev.index), ev.t_start, ev.t_end, ev.duration, ev.sigma_start, ev.sigma_end, ev.drop, ev.size,
+           double(ev.step_start), double(ev.step_end), ev.activity_peak, ev.truncated ? 1.0 : 0.0});
+    if (ev.drop > largest) largest = ev.drop, at = ev.index;
+    sum += ev.drop;
+  }
+  w.commit();
+  run.info.result("events", c.events.size());
+  run.info.result("noise_floor", c.floor.floor);
+  run.info.result("drop_threshold", c.params.threshold);
+  run.info.result("largest_drop", largest);
+  run.info.result("mean_drop", c.events.empty() ? 0.0 : sum / double(c.events.size()));
+  if (!c.events.empty()) {
+    run.info.result("largest_drop_step_start", c.events[at].step_start);
+    run.info.result("largest_drop_step_end", c.events[at].step_end);
+  }
+}
+
+void analyze(ProtocolRun& run, const Variant& v) {
+  const md::SlowDriveSpec spec = spec_from_config(run.cfg, v.name);
+  const double dt = run.cfg.get_double("md.dt");
+  const auto ends = md::segment_ends(run.schedule, dt);
+  std::int64_t drive_start = 0;
+  for (std::size_t k = 0; k < run.schedule.size(); ++k)
+    if (run.schedule[k].label == "band") drive_start = ends[k];
+  run.info.result("drive_start_step", drive_start);
+  const core::CsvTable w = core::read_csv(run.file("windows.csv"));
+  const auto share = w.values("band_share"), drive = w.values("drive"), ratio = w.values("g_ratio");
+  double first = -1.0, last = -1.0, band_end = -1.0, ratio_end = -1.0;
+  for (std::size_t i = 0; i < share.size(); ++i) {
+    if (drive[i] == 0.0) band_end = share[i], ratio_end = ratio[i];
+    if (drive[i] == 1.0 && first < 0.0) first = share[i];
+    if (drive[i] == 1.0) last = share[i];
+  }
+  run.info.result("band_share_band_end", band_end);
+  run.info.result("g_ratio_band_end", ratio_end);
+  run.info.result("band_share_drive_first", first);
+  run.info.result("band_share_drive_last", last);
+  if (v.events) catalogue_drops(run, drive_start);
+  run.info.write(run.out);  // the figure reads the results
+  core::plot("md_slow_drive.py", {run.out.string(), v.name});
+  core::info("md " + v.name + ": band share " + core::format_short(band_end) + " at the band's end, " +
+             core::format_short(first) + " in the drive's first window, " + core::format_short(last) +
+             " in its last -> " + run.file("windows.csv").string());
+  (void)spec;
+}
+
+ProtocolCommand slow_drive_command(const Variant& v) {
+  ProtocolCommand c;
+  c.tool = "md " + v.name;
+  c.defaults = slow_drive_toml(v);
+  c.schedule = [v](const core::Config& cfg) { return md::slow_drive_schedule(spec_from_config(cfg, v.name)); };
+  c.io = [](const core::Config& cfg) {
+    md::ShearSpec s;
+    s.sample_every = cfg.get_int("md.sample_every");
+    s.snapshot_every = cfg.get_int("md.snapshot_every");
+    s.checkpoint_every = cfg.get_int("md.checkpoint_every");
+    return s;
+  };
+  c.outputs = {"windows.csv", "start.xyz", v.name + ".png", "events.csv", "stickslip_slip.png"};
+  c.observer = [v](const core::Config& cfg, const md::Schedule& s, const fs::path& out, const fs::path& earlier,
+                   std::int64_t step) -> std::shared_ptr<md::ShearObserver> {
+    return std::make_shared<WindowFiles>(s, cfg.get_double("md.dt"), spec_from_config(cfg, v.name), out, earlier, step);
+  };
+  if (v.events) (void)events::spec_from_config;  // validated with the rest in analyze
+  c.after = [v](ProtocolRun& run) { analyze(run, v); };
+  return c;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> register_md_slow_drive(CLI::App* group) {
+  add_protocol_command(group, "heal",
+                       "A band made at heal.band_rate, then driven at 5e-5 (the paper's foto3_tanh): the band "
+                       "share window by window (windows.csv), G_tot snapshots, heal.png",
+                       [] { return slow_drive_command(kHeal); }, "runs/md-heal");
+  add_protocol_command(group, "stickslip",
+                       "A band made at stickslip.band_rate, then driven at 5e-4 (the paper's foto3): stick-slip, "
+                       "the stress drops (events.csv), tracer lines around the largest slip, stickslip.png",
+                       [] { return slow_drive_command(kStickSlip); }, "runs/md-stickslip");
+  return {{"heal", slow_drive_toml(kHeal)}, {"stickslip", slow_drive_toml(kStickSlip)}};
+}
+
+}  // namespace cli

@@ -1,0 +1,76 @@
+// md/src/slow_drive.cpp -- see md/slow_drive.hpp.
+#include "md/slow_drive.hpp"
+
+#include <cmath>
+
+#include "core/validate.hpp"
+#include "md/io.hpp"
+#include "md/ratemap.hpp"
+
+namespace md {
+
+void SlowDriveSpec::validate(const std::string& sec) const {
+  core::require(band_rate > 0.0, sec + ".band_rate", band_rate, "must be > 0");
+  core::require(band_strain >= 0.0, sec + ".band_strain", band_strain, "must be >= 0");
+  core::require(rate > 0.0, sec + ".rate", rate, "must be > 0 (a stopped drive is md stop)");
+  core::require(strain > 0.0, sec + ".strain", strain, "must be > 0");
+  core::require(window > 0.0, sec + ".window", window, "must be > 0");
+  core::require(window <= strain, sec + ".window", window, "must be <= " + sec + ".strain (a window longer than the run)");
+  core::require(bins >= 4, sec + ".bins", double(bins), "must be >= 4");
+  core::require(band_threshold > 0.0, sec + ".band_threshold", band_threshold, "must be > 0");
+}
+
+Schedule slow_drive_schedule(const SlowDriveSpec& spec) {
+  Schedule s;
+  auto cut = [&](const char* label, double rate, double strain) {
+    const auto n = static_cast<long>(std::ceil(strain / spec.window - 1e-9));
+    for (long k = 0; k < n; ++k) {
+      const double w = std::min(spec.window, strain - double(k) * spec.window);
+      s.push_back({label, rate, w, 0.0, false});
+    }
+  };
+  cut("band", spec.band_rate, spec.band_strain);
+  cut("drive", spec.rate, spec.strain);
+  return s;
+}
+
+BandWindows::BandWindows(const Schedule& s, double dt, int bins, double threshold,
+                         std::function<void(const BandWindow&)> done)
+    : schedule_(s), ends_(segment_ends(s, dt)), threshold_(threshold), profile_(std::size_t(bins)),
+      done_(std::move(done)) {}
+
+void BandWindows::sample(const Engine& e, const Analysis&) {
+  if (t0_ < 0.0) t0_ = e.time(), strain0_ = e.strain(), step0_ = e.step_count();
+  // the sample at a window's first step closes the window before (taken there): not this one's
+  if (e.step_count() == step0_ && profile_.samples() > 0) return;
+  profile_.add(e.particles(), e.box().ly);
+}
+
+void BandWindows::segment_done(const Engine& e, std::size_t k) {
+  BandWindow w;
+  w.segment = k;
+  w.label = schedule_[k].label;
+  w.rate = schedule_[k].rate;
+  w.step_start = k ? ends_[k - 1] : 0;
+  w.step_end = e.step_count();
+  w.t_start = t0_ < 0.0 ? e.time() : t0_;
+  w.strain_start = t0_ < 0.0 ? e.strain() : strain0_;
+  w.t_end = e.time(), w.strain_end = e.strain();
+  w.samples = profile_.samples();
+  const double ly = e.box().ly;
+  double mean_d = 0.0;
+  for (double r : e.particles().radius) mean_d += 2.0 * r / double(e.particles().size());
+  w.local = local_rates(profile_.mean(), w.rate, ly);
+  w.band = band_measures(w.local, w.rate, ly, threshold_, mean_d);
+  Snapshot s;
+  s.particles = e.particles();
+  s.box = e.box();
+  s.g_tot = e.analyze(true).g_tot;
+  const BandAge age = band_age(s, band_core(w.local, w.rate, threshold_));
+  w.g_inside = age.g_inside, w.g_outside = age.g_outside, w.g_ratio = age.ratio;
+  done_(w);
+  profile_.clear();
+  t0_ = e.time(), strain0_ = e.strain(), step0_ = e.step_count();
+}
+
+}  // namespace md
