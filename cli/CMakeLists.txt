@@ -9,6 +9,7 @@ add_executable(agingshear
   md_protocol.cpp
   md_ratestep.cpp
   md_slow_drive.cpp
+  md_stop.cpp
   md_flowcurve.cpp
   md_ratemap.cpp
   md_movie.cpp

@@ -71,6 +71,7 @@ void register_md_ratemap(CLI::App* md_group);
 //! The md protocol commands; each returns (its name, its defaults text) for `md defaults NAME`.
 std::pair<std::string, std::string> register_md_ratestep(CLI::App* md_group);
 std::vector<std::pair<std::string, std::string>> register_md_slow_drive(CLI::App* md_group);  // heal, stickslip
+std::pair<std::string, std::string> register_md_stop(CLI::App* md_group);
 void register_md_movie(CLI::App* md_group);
 void register_compare(CLI::App& app);
 void register_events(CLI::App& app);

@@ -197,6 +197,7 @@ void register_md(CLI::App& app) {
   std::vector<std::pair<std::string, std::string>> tools;
   tools.push_back(register_md_ratestep(group));
   for (auto& t : register_md_slow_drive(group)) tools.push_back(std::move(t));
+  tools.push_back(register_md_stop(group));
 
   add_print_defaults(group, "md", md::default_toml(), tools);
 }

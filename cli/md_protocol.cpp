@@ -34,13 +34,13 @@ bool is_run_output(const fs::path& p, const std::vector<std::string>& own) {
 // run.json of a run of `tool` in `dir` (empty if there is none or it is another tool's).
 nlohmann::json earlier_run(const fs::path& dir, const std::string& tool) {
   std::ifstream f(dir / "run.json");
-  if (!f) return {};
+  if (!f) return nlohmann::json::object();
   try {
     nlohmann::json j = nlohmann::json::parse(f);
     if (j.value("tool", "") == tool) return j;
   } catch (const std::exception&) {
   }
-  return {};
+  return nlohmann::json::object();
 }
 
 }  // namespace

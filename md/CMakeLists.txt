@@ -15,6 +15,8 @@ add_library(md
   src/profile.cpp
   src/ratestep.cpp
   src/slow_drive.cpp
+  src/frames.cpp
+  src/stop.cpp
   src/shear_output.cpp
   src/flowcurve.cpp
   src/flowcurve_sweep.cpp

@@ -3,7 +3,8 @@
 //
 // Schedule: a warm-up at rates[0] (the band forms and ages), then `cycles` times a half cycle at
 // rates[1] and one at rates[0], each of `step_strain`. Each half cycle's stress is binned in the
-// strain since its step (`bins` bins over [0, step_strain]); per half cycle and for the mean over
+// strain since its step (`bins` bins over [0, step_strain]; the sample taken at the step itself
+// belongs to the old rate and is left out); per half cycle and for the mean over
 // the cycles: the steady value sigma_ss (mean of the bins of its second half), the extremum in
 // its first half (the peak after a step up, the trough after a step down), the excess
 // |extremum - sigma_ss| (overshoot after a step up, undershoot after a step down) and the

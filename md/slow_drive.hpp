@@ -37,6 +37,8 @@ struct SlowDriveSpec {
 
 //! The band's windows (label "band"), then the slow drive's (label "drive").
 Schedule slow_drive_schedule(const SlowDriveSpec& spec);
+//! Appends `strain` at `rate` to s as segments of `window` strain (the last one shorter).
+void append_windows(Schedule& s, const std::string& label, double rate, double strain, double window);
 
 struct BandWindow {
   std::size_t segment = 0;
@@ -50,7 +52,8 @@ struct BandWindow {
   std::vector<double> local;    //!< local rates between rows
 };
 
-//! Accumulates the profile at each sample; at each segment's end hands the window to `done`.
+//! Accumulates the profile at each sample; at each segment's end hands the window to `done`
+//! (segments at rate 0, a stopped drive, give no window).
 class BandWindows : public ShearObserver {
  public:
   BandWindows(const Schedule& s, double dt, int bins, double threshold, std::function<void(const BandWindow&)> done);

@@ -98,6 +98,8 @@ RateStepResult analyze_rate_steps(const std::vector<double>& step, const std::ve
     double strain0 = kNaN;
     while (row < step.size() && step[row] < begin) ++row;
     if (row < step.size()) strain0 = strain[row] - (step[row] - begin) * dt * c.rate;
+    // the sample at the step itself is the state before it (the old rate's): not in the curve
+    if (row < step.size() && step[row] == begin) ++row;
     for (; row < step.size() && step[row] < end; ++row) {
       const double x = strain[row] - strain0;
       const auto b = std::min(nb - 1, static_cast<std::size_t>(std::max(0.0, x / width)));

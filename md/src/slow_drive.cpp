@@ -20,17 +20,15 @@ void SlowDriveSpec::validate(const std::string& sec) const {
   core::require(band_threshold > 0.0, sec + ".band_threshold", band_threshold, "must be > 0");
 }
 
+void append_windows(Schedule& s, const std::string& label, double rate, double strain, double window) {
+  const auto n = static_cast<long>(std::ceil(strain / window - 1e-9));
+  for (long k = 0; k < n; ++k) s.push_back({label, rate, std::min(window, strain - double(k) * window), 0.0, false});
+}
+
 Schedule slow_drive_schedule(const SlowDriveSpec& spec) {
   Schedule s;
-  auto cut = [&](const char* label, double rate, double strain) {
-    const auto n = static_cast<long>(std::ceil(strain / spec.window - 1e-9));
-    for (long k = 0; k < n; ++k) {
-      const double w = std::min(spec.window, strain - double(k) * spec.window);
-      s.push_back({label, rate, w, 0.0, false});
-    }
-  };
-  cut("band", spec.band_rate, spec.band_strain);
-  cut("drive", spec.rate, spec.strain);
+  append_windows(s, "band", spec.band_rate, spec.band_strain, spec.window);
+  append_windows(s, "drive", spec.rate, spec.strain, spec.window);
   return s;
 }
 
@@ -47,6 +45,11 @@ void BandWindows::sample(const Engine& e, const Analysis&) {
 }
 
 void BandWindows::segment_done(const Engine& e, std::size_t k) {
+  if (schedule_[k].rate <= 0.0) {
+    profile_.clear();
+    t0_ = e.time(), strain0_ = e.strain(), step0_ = e.step_count();
+    return;
+  }
   BandWindow w;
   w.segment = k;
   w.label = schedule_[k].label;
