@@ -30,3 +30,5 @@ add_test(NAME cli_md_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_p
 add_test(NAME cli_events COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/events_test.sh $<TARGET_FILE:agingshear>)
 # md movie on a tiny run: an H.264 mp4, the first and last frames; bad input exits 2.
 add_test(NAME cli_md_movie COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_movie_test.sh $<TARGET_FILE:agingshear>)
+# md ratestep / heal / stickslip / stop at 100 disks: files, a resume equal to the whole run, bad input.
+add_test(NAME cli_md_schedules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_schedules_test.sh $<TARGET_FILE:agingshear>)
