@@ -32,8 +32,8 @@ struct Variant {
   bool events;          // catalogue the drive's stress drops
 };
 
-const Variant kHeal{"heal", "foto3_tanh", 5e-5, 0.3, "75000", false};
-const Variant kStickSlip{"stickslip", "foto3", 5e-4, 0.2, "2000", true};
+const Variant kHeal{"heal", "foto3_tanh", 5e-5, 0.5, "125000", false};
+const Variant kStickSlip{"stickslip", "foto3", 5e-4, 1.0, "2000", true};
 
 std::string slow_drive_toml(const Variant& v) {
   std::ostringstream s;
@@ -70,7 +70,7 @@ const std::vector<std::string>& window_columns() {
   static const std::vector<std::string> c = {
       "segment", "drive", "rate", "step_start", "step_end", "t_start", "t_end", "strain_start", "strain_end",
       "samples", "band_share", "band_sliding", "band_width", "band_centre", "band_rate", "g_inside",
-      "g_outside", "g_ratio"};
+      "g_outside", "g_ratio", "band_share_cumulative", "band_centre_cumulative"};
   return c;
 }
 
@@ -102,7 +102,8 @@ class WindowFiles : public md::ShearObserver {
   void add(const md::BandWindow& w) {
     csv_.add({double(w.segment), w.label == "drive" ? 1.0 : 0.0, w.rate, double(w.step_start), double(w.step_end),
               w.t_start, w.t_end, w.strain_start, w.strain_end, double(w.samples), w.band.share, w.band.sliding,
-              w.band.width, w.band.centre, w.band.rate, w.g_inside, w.g_outside, w.g_ratio});
+              w.band.width, w.band.centre, w.band.rate, w.g_inside, w.g_outside, w.g_ratio, w.cumulative.share,
+              w.cumulative.centre});
   }
   core::GrowingCsv csv_;
   md::BandWindows windows_;
@@ -110,8 +111,10 @@ class WindowFiles : public md::ShearObserver {
   fs::path out_;
 };
 
-// The drive's stress drops (events/), written as events.csv.
-void catalogue_drops(ProtocolRun& run, std::int64_t drive_start) {
+// The drive's stress drops (events/), written as events.csv; those that start in the drive's
+// first window are the relaxation after the step down from the band's rate ("transient"), not
+// stick-slip: left out of the counts and of the largest.
+void catalogue_drops(ProtocolRun& run, std::int64_t drive_start, std::int64_t first_window_end) {
   const core::CsvTable trace = core::read_csv(run.file("trace.csv"));
   const auto t = trace.values("t"), sigma = trace.values("sigma_xy"), ke = trace.values("kinetic"),
              step = trace.values("step");
@@ -124,22 +127,28 @@ void catalogue_drops(ProtocolRun& run, std::int64_t drive_start) {
   }
   const events::Catalogue c = events::catalogue(samples, events::spec_from_config(run.cfg));
   core::CsvWriter w(run.file("events.csv"), {"index", "t_start", "t_end", "duration", "sigma_start", "sigma_end",
-                                             "drop", "size", "step_start", "step_end", "activity_peak", "truncated"});
+                                             "drop", "size", "step_start", "step_end", "activity_peak", "truncated",
+                                             "transient"});
   double largest = 0.0, sum = 0.0;
-  std::size_t at = 0;
+  std::size_t at = 0, counted = 0;
   for (const auto& ev : c.events) {
+    const bool transient = ev.step_start < first_window_end;
     w.row({double(ev.index), ev.t_start, ev.t_end, ev.duration, ev.sigma_start, ev.sigma_end, ev.drop, ev.size,
-           double(ev.step_start), double(ev.step_end), ev.activity_peak, ev.truncated ? 1.0 : 0.0});
+           double(ev.step_start), double(ev.step_end), ev.activity_peak, ev.truncated ? 1.0 : 0.0,
+           transient ? 1.0 : 0.0});
+    if (transient) continue;
     if (ev.drop > largest) largest = ev.drop, at = ev.index;
     sum += ev.drop;
+    ++counted;
   }
   w.commit();
-  run.info.result("events", c.events.size());
+  run.info.result("events", counted);
+  run.info.result("transient_drops", c.events.size() - counted);
   run.info.result("noise_floor", c.floor.floor);
   run.info.result("drop_threshold", c.params.threshold);
   run.info.result("largest_drop", largest);
-  run.info.result("mean_drop", c.events.empty() ? 0.0 : sum / double(c.events.size()));
-  if (!c.events.empty()) {
+  run.info.result("mean_drop", counted == 0 ? 0.0 : sum / double(counted));
+  if (counted > 0) {
     run.info.result("largest_drop_step_start", c.events[at].step_start);
     run.info.result("largest_drop_step_end", c.events[at].step_end);
   }
@@ -149,23 +158,28 @@ void analyze(ProtocolRun& run, const Variant& v) {
   const md::SlowDriveSpec spec = spec_from_config(run.cfg, v.name);
   const double dt = run.cfg.get_double("md.dt");
   const auto ends = md::segment_ends(run.schedule, dt);
-  std::int64_t drive_start = 0;
-  for (std::size_t k = 0; k < run.schedule.size(); ++k)
+  std::int64_t drive_start = 0, first_window_end = 0;
+  for (std::size_t k = 0; k < run.schedule.size(); ++k) {
     if (run.schedule[k].label == "band") drive_start = ends[k];
+    if (run.schedule[k].label == "drive" && first_window_end == 0) first_window_end = ends[k];
+  }
   run.info.result("drive_start_step", drive_start);
   const core::CsvTable w = core::read_csv(run.file("windows.csv"));
-  const auto share = w.values("band_share"), drive = w.values("drive"), ratio = w.values("g_ratio");
-  double first = -1.0, last = -1.0, band_end = -1.0, ratio_end = -1.0;
+  const auto share = w.values("band_share"), drive = w.values("drive"), ratio = w.values("g_ratio"),
+             cum = w.values("band_share_cumulative");
+  double first = -1.0, last = -1.0, band_end = -1.0, ratio_end = -1.0, cum_last = -1.0, ratio_last = -1.0;
   for (std::size_t i = 0; i < share.size(); ++i) {
     if (drive[i] == 0.0) band_end = share[i], ratio_end = ratio[i];
     if (drive[i] == 1.0 && first < 0.0) first = share[i];
-    if (drive[i] == 1.0) last = share[i];
+    if (drive[i] == 1.0) last = share[i], cum_last = cum[i], ratio_last = ratio[i];
   }
+  run.info.result("band_share_drive_cumulative", cum_last);
+  run.info.result("g_ratio_drive_last", ratio_last);
   run.info.result("band_share_band_end", band_end);
   run.info.result("g_ratio_band_end", ratio_end);
   run.info.result("band_share_drive_first", first);
   run.info.result("band_share_drive_last", last);
-  if (v.events) catalogue_drops(run, drive_start);
+  if (v.events) catalogue_drops(run, drive_start, first_window_end);
   run.info.write(run.out);  // the figure reads the results
   core::plot("md_slow_drive.py", {run.out.string(), v.name});
   core::info("md " + v.name + ": band share " + core::format_short(band_end) + " at the band's end, " +

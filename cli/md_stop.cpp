@@ -32,11 +32,11 @@ std::string stop_toml() {
 [stop]
 # md stop (the paper's aftersh): drive, then stop the drive and keep aging; the control rests
 # from the same state with aging frozen (control/).
-band_rate = 0.005        # the rate that makes the band
-band_strain = 1.5        # its strain (0: the --from state is the banded one)
-drive_rate = 5e-4        # the slow drive before the stop (stick-slip: the band is stuck at the stop)
-drive_strain = 0.05      # its strain
-window = 0.02            # strain of each window of the band measures during the drive (windows.csv)
+band_rate = 0.005        # a first drive that makes a band (at alpha = 0.99 it does; at 0.8 none forms: docs/md.md, "Aftershocks")
+band_strain = 0.0        # its strain (0: none; the --from state as it is)
+drive_rate = 5e-4        # the slow drive before the stop (below gdot*: stuck between slips at the stop)
+drive_strain = 1.0       # its strain
+window = 0.05            # strain of each window of the band measures during the drives (windows.csv)
 rest_time = 5000.0       # time after the stop
 frame_every = 500        # steps between position frames during the rest (frames.bin; 0: none)
 control = true           # also the frozen-aging control from the stop state (control/trace.csv)

@@ -48,6 +48,11 @@ struct BandWindow {
   double t_start = 0.0, t_end = 0.0, strain_start = 0.0, strain_end = 0.0;
   std::size_t samples = 0;      //!< profile samples in the window (fewer after a resume inside it)
   BandMeasures band;
+  //! The same over every window since the first of this label's run of windows (the band
+  //! stage, the drive): the displacement profile accumulated so far, which the tracer lines show
+  //! (a window's own profile cannot tell elastic loading, uniform while the band is stuck, from
+  //! uniform flow; the accumulated one shows where the slips went).
+  BandMeasures cumulative;
   double g_inside = 0.0, g_outside = 0.0, g_ratio = 0.0;  //!< mean G_tot in the band's core / outside
   std::vector<double> local;    //!< local rates between rows
 };
@@ -64,7 +69,7 @@ class BandWindows : public ShearObserver {
   const Schedule& schedule_;
   std::vector<std::int64_t> ends_;
   double threshold_;
-  VelocityProfile profile_;
+  VelocityProfile profile_, cumulative_;
   double t0_ = -1.0, strain0_ = 0.0;
   std::int64_t step0_ = 0;
   std::function<void(const BandWindow&)> done_;

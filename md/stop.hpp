@@ -18,11 +18,11 @@
 namespace md {
 
 struct StopSpec {
-  double band_rate = 0.005;    //!< the rate that makes the band
-  double band_strain = 1.5;    //!< its strain (0: none, the --from state is banded)
+  double band_rate = 0.005;    //!< a first drive that makes a band
+  double band_strain = 0.0;    //!< its strain (0: none, the --from state as it is)
   double drive_rate = 5e-4;    //!< the drive before the stop
-  double drive_strain = 0.05;
-  double window = 0.02;
+  double drive_strain = 1.0;
+  double window = 0.05;
   double rest_time = 5000.0;
   std::int64_t frame_every = 500;  //!< steps between position frames during the rest (0: none)
   int bins = 50;

@@ -30,7 +30,9 @@ snap_steps = [int(os.path.basename(s)[5:-4]) for s in snaps]
 def share_panel(ax):
     mid = [(a + b) / 2 for a, b in zip(w["strain_start"], w["strain_end"])]
     band = [m for m, d in zip(mid, w["drive"]) if d == 0]
-    ax.plot(mid, w["band_share"], "o-", ms=3, color="C0", label="band share")
+    ax.plot(mid, w["band_share"], "o-", ms=3, color="C0", label="band share of the window")
+    if "band_share_cumulative" in w:
+        ax.plot(mid, w["band_share_cumulative"], "-", lw=1.5, color="C2", label="accumulated since the stage's start")
     if band:
         ax.axvspan(min(w["strain_start"]), max(s for s, d in zip(w["strain_end"], w["drive"]) if d == 0),
                    color="0.9", lw=0, label="band made at %g" % w["rate"][0])
@@ -78,14 +80,16 @@ ax.plot(strain, [t["sigma_xy"][i] for i in keep], lw=0.6, color="C0")
 big = None
 if ev and ev["drop"]:
     s_of = dict(zip(t["step"], t["strain"]))
-    for a, b, d in zip(ev["step_start"], ev["step_end"], ev["drop"]):
+    for a, b, d, tr in zip(ev["step_start"], ev["step_end"], ev["drop"], ev["transient"]):
         if a in s_of and b in s_of:
-            ax.axvspan(s_of[a], s_of[b], color="C3", alpha=0.25, lw=0)
-    k = int(np.argmax(ev["drop"]))
-    big = (ev["step_start"][k], ev["step_end"][k], ev["drop"][k])
+            ax.axvspan(s_of[a], s_of[b], color="0.7" if tr else "C3", alpha=0.3, lw=0)
+    cand = [k for k in range(len(ev["drop"])) if not ev["transient"][k]]
+    if cand:
+        k = max(cand, key=lambda j: ev["drop"][j])
+        big = (ev["step_start"][k], ev["step_end"][k], ev["drop"][k])
 ax.set_xlabel(r"strain $\gamma$")
 ax.set_ylabel(r"$\sigma$")
-ax.set_title("(a) the drive at %g: %d drops above %.3g (largest %.3g)" %
+ax.set_title("(a) the drive at %g: %d drops above %.3g (largest %.3g; grey: the relaxation after the step down)" %
              (w["rate"][-1], res.get("events", 0), res.get("drop_threshold", float("nan")),
               res.get("largest_drop", float("nan"))), fontsize=10)
 share_panel(fig.add_subplot(3, 2, (3, 4)))

@@ -35,7 +35,7 @@ Schedule slow_drive_schedule(const SlowDriveSpec& spec) {
 BandWindows::BandWindows(const Schedule& s, double dt, int bins, double threshold,
                          std::function<void(const BandWindow&)> done)
     : schedule_(s), ends_(segment_ends(s, dt)), threshold_(threshold), profile_(std::size_t(bins)),
-      done_(std::move(done)) {}
+      cumulative_(std::size_t(bins)), done_(std::move(done)) {}
 
 void BandWindows::sample(const Engine& e, const Analysis&) {
   if (t0_ < 0.0) t0_ = e.time(), strain0_ = e.strain(), step0_ = e.step_count();
@@ -65,6 +65,10 @@ void BandWindows::segment_done(const Engine& e, std::size_t k) {
   for (double r : e.particles().radius) mean_d += 2.0 * r / double(e.particles().size());
   w.local = local_rates(profile_.mean(), w.rate, ly);
   w.band = band_measures(w.local, w.rate, ly, threshold_, mean_d);
+  if (k == 0 || schedule_[k - 1].label != schedule_[k].label || schedule_[k - 1].rate != schedule_[k].rate)
+    cumulative_.clear();
+  cumulative_.add(profile_);
+  w.cumulative = band_measures(local_rates(cumulative_.mean(), w.rate, ly), w.rate, ly, threshold_, mean_d);
   Snapshot s;
   s.particles = e.particles();
   s.box = e.box();
