@@ -18,7 +18,7 @@ std::string ratestep_toml() {
 # md ratestep: a warm-up at rates[0], then cycles of a half cycle at rates[1] and one at rates[0].
 rates = [0.01, 0.001]    # the two strain rates (the paper's v1_v2)
 cycles = 7               # number of cycles (the paper: seven, superposed)
-step_strain = 0.3        # strain of each half cycle
+step_strain = 1.0        # strain of each half cycle (0.3 is too short for the stress at 0.01 to settle, docs/md.md)
 warmup_strain = 2.0      # strain at rates[0] before the first step (the band forms and ages)
 bins = 60                # bins of strain since the step per half cycle (the superposed curves)
 )";

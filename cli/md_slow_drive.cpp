@@ -35,6 +35,13 @@ struct Variant {
 const Variant kHeal{"heal", "foto3_tanh", 5e-5, 0.5, "125000", false};
 const Variant kStickSlip{"stickslip", "foto3", 5e-4, 1.0, "2000", true};
 
+// A TOML float (1 -> "1.0", so that the key takes floats).
+std::string toml_float(double v) {
+  std::string t = core::format_short(v);
+  if (t.find_first_of(".eE") == std::string::npos) t += ".0";
+  return t;
+}
+
 std::string slow_drive_toml(const Variant& v) {
   std::ostringstream s;
   s << md::default_toml_with({{"snapshot_every", v.snapshot_every}, {"checkpoint_every", "0"}}) << "\n[" << v.name
@@ -42,9 +49,9 @@ std::string slow_drive_toml(const Variant& v) {
     << "): a band made at band_rate, then the slow drive at rate, measured in windows.\n"
     << "band_rate = 0.005        # the rate that makes the band (md ratemap's aged case: share 0.085 at N = 3000)\n"
     << "band_strain = 1.5        # its strain (0: the --from state is the banded one, e.g. a checkpoint)\n"
-    << "rate = " << core::format_short(v.rate) << std::string(18 - core::format_short(v.rate).size(), ' ')
+    << "rate = " << toml_float(v.rate) << std::string(18 - toml_float(v.rate).size(), ' ')
     << "# the slow drive (the paper's " << v.figure << ")\n"
-    << "strain = " << core::format_short(v.strain) << std::string(16 - core::format_short(v.strain).size(), ' ')
+    << "strain = " << toml_float(v.strain) << std::string(16 - toml_float(v.strain).size(), ' ')
     << "# strain of the slow drive\n"
     << "window = 0.02            # strain of each window of the band measures (the paper's foto2 window)\n"
     << "bins = 50                # rows of the velocity profile across L_y\n"

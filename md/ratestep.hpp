@@ -24,7 +24,7 @@ namespace md {
 struct RateStepSpec {
   std::vector<double> rates = {0.01, 0.001};  //!< rates[0]: warm-up and second half; rates[1]: first half
   int cycles = 7;
-  double step_strain = 0.3;    //!< strain of each half cycle
+  double step_strain = 1.0;    //!< strain of each half cycle
   double warmup_strain = 2.0;  //!< strain at rates[0] before the first step
   int bins = 60;               //!< bins of strain since the step, per half cycle
   void validate() const;
