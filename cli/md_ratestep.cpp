@@ -93,13 +93,7 @@ ProtocolCommand ratestep_command() {
   c.tool = "md ratestep";
   c.defaults = ratestep_toml();
   c.schedule = [](const core::Config& cfg) { return md::rate_step_schedule(ratestep_from_config(cfg)); };
-  c.io = [](const core::Config& cfg) {
-    md::ShearSpec s;
-    s.sample_every = cfg.get_int("md.sample_every");
-    s.snapshot_every = cfg.get_int("md.snapshot_every");
-    s.checkpoint_every = cfg.get_int("md.checkpoint_every");
-    return s;
-  };
+  c.io = md::output_from_config;
   c.outputs = {"ratestep.csv", "ratestep_cycles.csv", "ratestep_mean.csv", "ratestep.png"};
   c.after = analyze;
   return c;

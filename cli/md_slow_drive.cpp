@@ -200,13 +200,7 @@ ProtocolCommand slow_drive_command(const Variant& v) {
   c.tool = "md " + v.name;
   c.defaults = slow_drive_toml(v);
   c.schedule = [v](const core::Config& cfg) { return md::slow_drive_schedule(spec_from_config(cfg, v.name)); };
-  c.io = [](const core::Config& cfg) {
-    md::ShearSpec s;
-    s.sample_every = cfg.get_int("md.sample_every");
-    s.snapshot_every = cfg.get_int("md.snapshot_every");
-    s.checkpoint_every = cfg.get_int("md.checkpoint_every");
-    return s;
-  };
+  c.io = md::output_from_config;
   c.outputs = {"windows.csv", "start.xyz", v.name + ".png", "events.csv", "stickslip_slip.png"};
   c.observer = [v](const core::Config& cfg, const md::Schedule& s, const fs::path& out, const fs::path& earlier,
                    std::int64_t step) -> std::shared_ptr<md::ShearObserver> {

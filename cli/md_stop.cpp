@@ -136,10 +136,7 @@ class StopFiles : public md::ShearObserver {
 };
 
 md::ShearSpec io_from_config(const core::Config& cfg) {
-  md::ShearSpec s;
-  s.sample_every = cfg.get_int("md.sample_every");
-  s.snapshot_every = cfg.get_int("md.snapshot_every");
-  s.checkpoint_every = cfg.get_int("md.checkpoint_every");
+  const md::ShearSpec s = md::output_from_config(cfg);
   const std::int64_t fe = cfg.get_int("stop.frame_every");
   if (fe > 0 && fe % s.sample_every != 0)
     throw core::Error("stop.frame_every must be a multiple of md.sample_every (" + std::to_string(s.sample_every) + ")");

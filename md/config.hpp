@@ -21,6 +21,9 @@ std::string default_toml_with(const std::vector<std::pair<std::string, std::stri
 Params params_from_config(const core::Config& cfg);
 PrepareSpec prepare_from_config(const core::Config& cfg);
 ShearSpec shear_from_config(const core::Config& cfg);
+//! The output intervals of a run (md.sample_every, md.snapshot_every, md.checkpoint_every),
+//! validated; strain and time left 0 (a schedule gives the lengths).
+ShearSpec output_from_config(const core::Config& cfg);
 FlowCurveSpec flowcurve_from_config(const core::Config& cfg);
 
 }  // namespace md

@@ -132,17 +132,22 @@ FlowCurveSpec flowcurve_from_config(const core::Config& cfg) {
   return s;
 }
 
-ShearSpec shear_from_config(const core::Config& cfg) {
+ShearSpec output_from_config(const core::Config& cfg) {
   ShearSpec s;
-  s.strain = cfg.get_double("md.strain");
-  s.time = cfg.get_double("md.time");
   s.sample_every = cfg.get_int("md.sample_every");
   s.snapshot_every = cfg.get_int("md.snapshot_every");
   s.checkpoint_every = cfg.get_int("md.checkpoint_every");
-  if (!(s.strain > 0.0) && !(s.time > 0.0)) throw core::Error("md.strain must be > 0 (or md.time > 0)");
   core::require(s.sample_every >= 1, "md.sample_every", double(s.sample_every), "must be >= 1");
   core::require(s.snapshot_every >= 0, "md.snapshot_every", double(s.snapshot_every), "must be >= 0");
   core::require(s.checkpoint_every >= 0, "md.checkpoint_every", double(s.checkpoint_every), "must be >= 0");
+  return s;
+}
+
+ShearSpec shear_from_config(const core::Config& cfg) {
+  ShearSpec s = output_from_config(cfg);
+  s.strain = cfg.get_double("md.strain");
+  s.time = cfg.get_double("md.time");
+  if (!(s.strain > 0.0) && !(s.time > 0.0)) throw core::Error("md.strain must be > 0 (or md.time > 0)");
   return s;
 }
 
