@@ -204,7 +204,11 @@ void analyze(ProtocolRun& run, const RunOptions& opt) {
     RunOptions o = opt;
     o.out = dir.string();
     const bool own = fs::exists(dir / "checkpoint.bin");
-    run_protocol(control_command(), o, (own ? dir : run.out / "stop.bin").string(), !own);
+    const bool finished = run_protocol(control_command(), o, (own ? dir : run.out / "stop.bin").string(), !own);
+    run.info.result("control_finished", finished);
+    if (!finished)
+      core::warn("md stop: the control was stopped; aftershocks_control.csv covers its rest so far (run the same "
+                 "command again to finish it)");
   }
   nlohmann::json aging, frozen;
   const events::DetectorParams params =
