@@ -83,6 +83,20 @@ check "stop.bin and stop.xyz at the stop" bash -c "test -s '$tmp/stop/stop.bin' 
 check "run.json: both counts" bash -c "python3 -c \"import json; r=json.load(open('$tmp/stop/run.json'))['results']; r['aftershocks']['events']; r['aftershocks_control']['events']\""
 [ $has_plot = 1 ] && check "stop.png drawn" test -s "$tmp/stop/stop.png"
 
+# kill -9 during the control, then the same command: every file as without the kill.
+k9=("${st[@]}" --no-plot --set stop.rest_time=300 --set md.checkpoint_every=2000)
+"$bin" md stop "${k9[@]}" --out "$tmp/k9_full" 2>/dev/null
+"$bin" md stop "${k9[@]}" --out "$tmp/k9" 2>/dev/null &
+pid=$!
+for _ in $(seq 3000); do [ -e "$tmp/k9/control/checkpoint.bin" ] && break; sleep 0.01; done
+sleep 0.1
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+check "kill -9: the control had not finished" bash -c "! grep -q '\"finished\": true' '$tmp/k9/control/run.json'"
+"$bin" md stop --quiet --from "$tmp/k9" "${k9[@]:3}" --out "$tmp/k9" 2>/dev/null
+for f in trace.csv windows.csv frames.bin aftershocks.csv aftershocks_control.csv control/trace.csv; do
+  check "kill -9 in the control, resumed: $f as without the kill" cmp -s "$tmp/k9_full/$f" "$tmp/k9/$f"
+done
+
 # md defaults TOOL: each protocol's keys.
 check "md defaults ratestep" bash -c "'$bin' md defaults ratestep | grep -q '^\[ratestep\]'"
 check "md defaults stop has alpha = 0.8" bash -c "'$bin' md defaults stop | grep -q '^alpha = 0.8 '"
