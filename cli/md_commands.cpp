@@ -19,10 +19,12 @@
 #include "core/run_info.hpp"
 #include "core/signals.hpp"
 #include "core/threads.hpp"
+#include "core/validate.hpp"
 #include "md/config.hpp"
 #include "md/engine.hpp"
 #include "md/io.hpp"
 #include "md/protocols.hpp"
+#include "md/ratemap.hpp"
 #include "md/shear_output.hpp"
 
 namespace fs = std::filesystem;
@@ -83,6 +85,41 @@ void run_prepare(const RunOptions& opt) {
 
 // ---- md shear ------------------------------------------------------------------------------
 // One segment at md.rate for md.strain (or md.time); a checkpoint from any folder is continued.
+// md.live_ratemap > 0: the rate maps of consecutive windows during the run (live_windows.csv,
+// growing at checkpoints and continued on resume, and live_ratemap_<k>.csv, k its row).
+class LiveMapFiles : public md::ShearObserver {
+ public:
+  LiveMapFiles(const core::Config& cfg, const fs::path& out, const fs::path& earlier, std::int64_t step)
+      : csv_(out / "live_windows.csv",
+             {"window", "strain_start", "strain_end", "samples", "step_start", "step_end", "uniformity", "cv",
+              "mean_rate_over_gdot", "empty_cells"},
+             "step_end"),
+        maps_(int(cfg.get_int("md.profile_bins")), int(cfg.get_int("md.profile_bins")),
+              cfg.get_double("md.live_ratemap"), [this](const md::RateMap& m) { add(m); }),
+        out_(out) {
+    if (!earlier.empty()) next_ = csv_.resume(earlier / "live_windows.csv", double(step));
+  }
+  void sample(const md::Engine& e, const md::Analysis& a) override {
+    gdot_ = e.box().rate;
+    maps_.sample(e, a);
+  }
+  void checkpoint(const md::Engine&, const std::string&) override { csv_.flush(); }
+  void unstable(const std::string&) override { csv_.flush(); }
+
+ private:
+  void add(const md::RateMap& m) {
+    md::write_rate_map(out_ / ("live_ratemap_" + std::to_string(next_) + ".csv"), m, gdot_);
+    csv_.add({double(next_), m.strain_start, m.strain_end, double(m.count), double(m.step_start), double(m.step_end),
+              m.uniformity, m.cv, gdot_ != 0.0 ? m.mean_rate / gdot_ : std::nan(""), double(m.empty)});
+    ++next_;
+  }
+  core::GrowingCsv csv_;
+  md::LiveRateMaps maps_;
+  fs::path out_;
+  std::size_t next_ = 0;
+  double gdot_ = 0.0;
+};
+
 ProtocolCommand shear_command() {
   ProtocolCommand c;
   c.tool = "md shear";
@@ -91,6 +128,14 @@ ProtocolCommand shear_command() {
   c.schedule = [](const core::Config& cfg) {
     const md::ShearSpec s = md::shear_from_config(cfg);
     return md::Schedule{{"shear", cfg.get_double("md.rate"), s.strain, s.time, false}};
+  };
+  c.outputs = {"live_windows.csv"};
+  c.observer = [](const core::Config& cfg, const md::Schedule&, const fs::path& out, const fs::path& earlier,
+                  std::int64_t step) -> std::shared_ptr<md::ShearObserver> {
+    const double w = cfg.get_double("md.live_ratemap");
+    core::require(w >= 0.0, "md.live_ratemap", w, "must be >= 0 (0: off)");
+    if (w == 0.0) return nullptr;
+    return std::make_shared<LiveMapFiles>(cfg, out, earlier, step);
   };
   return c;
 }

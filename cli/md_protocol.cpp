@@ -28,7 +28,8 @@ bool is_run_output(const fs::path& p, const std::vector<std::string>& own) {
     if (name == o) return true;
   return name == "trace.csv" || name == "checkpoint.bin" || name == "last.xyz" || name == "run.json" ||
          name == "trace.png" || name == "last.png" ||
-         (name.rfind("snap_", 0) == 0 && p.extension() == ".xyz");
+         (name.rfind("snap_", 0) == 0 && p.extension() == ".xyz") ||
+         (name.rfind("live_ratemap_", 0) == 0 && p.extension() == ".csv");
 }
 
 // run.json of a run of `tool` in `dir` (empty if there is none or it is another tool's).

@@ -79,14 +79,7 @@ void run_md_ratemap(RunOptions opt, const std::string& in) {
   for (std::size_t k = 0; k < maps.size(); ++k) {
     const auto& m = maps[k];
     const std::string name = "ratemap_" + std::to_string(k) + ".csv";
-    core::CsvWriter c(run.file(name), {"ix", "iy", "x", "y", "rate", "rate_over_gdot"});
-    for (int iy = 0; iy < m.ny; ++iy)
-      for (int ix = 0; ix < m.nx; ++ix) {
-        const double r = m.rate[std::size_t(ix) + std::size_t(m.nx) * std::size_t(iy)];
-        c.row({double(ix), double(iy), (ix + 0.5) * m.lx / m.nx, (iy + 1.0) * m.ly / m.ny, r,
-               gdot != 0.0 ? r / gdot : std::nan("")});
-      }
-    c.commit();
+    md::write_rate_map(run.file(name), m, gdot);
     plot_args.push_back(run.file(name).string());
     const double mr = gdot != 0.0 ? m.mean_rate / gdot : std::nan("");
     wc.row({m.window, m.strain_start, m.strain_end, double(m.count), double(m.step_start), double(m.step_end),

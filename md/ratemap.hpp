@@ -11,10 +11,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "md/flowcurve.hpp"
 #include "md/io.hpp"
+#include "md/protocols.hpp"
 
 namespace md {
 
@@ -34,6 +36,9 @@ struct BinnedSnapshot {
   std::vector<double> sum_vx, count;
 };
 BinnedSnapshot bin_snapshot(const Snapshot& s, int nx, int ny);
+//! The same for a state held in memory (a running engine's).
+BinnedSnapshot bin_state(const Particles& p, const LeesEdwardsBox& box, std::int64_t step, double time,
+                         double strain, int nx, int ny);
 
 //! The snapshot files (snap_<step>.xyz) of a run folder, by step.
 std::vector<std::filesystem::path> snapshot_files(const std::filesystem::path& dir);
@@ -85,5 +90,25 @@ struct BandAge {
   std::vector<std::uint8_t> in_band;       //!< per disk (in the snapshot's order): 1 inside
 };
 BandAge band_age(const Snapshot& s, const std::vector<std::uint8_t>& rows);
+
+//! A map as CSV (`ix,iy,x,y,rate,rate_over_gdot`, one row per cell; x at the cell's centre, y at
+//! the boundary between rows iy and iy + 1).
+void write_rate_map(const std::filesystem::path& path, const RateMap& m, double gdot);
+
+//! Rate maps live, during a run (no snapshots): every sample is binned as a snapshot would be,
+//! and each time the samples span `window` of strain their map (md::rate_map) goes to `done`;
+//! the window's last sample is also the next one's first, as in the windows after the fact.
+//! Memory: the current window's binned samples.
+class LiveRateMaps : public ShearObserver {
+ public:
+  LiveRateMaps(int nx, int ny, double window, std::function<void(const RateMap&)> done);
+  void sample(const Engine& e, const Analysis& a) override;
+
+ private:
+  int nx_, ny_;
+  double window_;
+  std::vector<BinnedSnapshot> snaps_;
+  std::function<void(const RateMap&)> done_;
+};
 
 }  // namespace md

@@ -29,6 +29,7 @@ min_distance_ratio = 0.0 # optional stop: smallest d/(R_i+R_j) allowed in a cont
 sample_every = 100       # md shear: steps between rows of trace.csv
 snapshot_every = 0       # md shear: steps between snapshots (0: only the last)
 checkpoint_every = 100000  # md shear: steps between checkpoints (0: only at the end or on a signal)
+live_ratemap = 0.0       # md shear: if > 0, rate maps during the run over consecutive windows of this strain (live_windows.csv, live_ratemap_<k>.csv; md.profile_bins x md.profile_bins cells, one sample each md.sample_every steps)
 rates = [5e-5, 1.5e-4, 5e-4, 1.5e-3, 5e-3, 1.5e-2, 5e-2, 1e-1]  # md flowcurve: strain rates (the paper's range)
 flow_reference = true    # md flowcurve: also the curve without attraction (V0 = 0), flowcurve_noaging.csv
 flow_check_strain = 0.25 # md flowcurve: strain between two looks at the steady window

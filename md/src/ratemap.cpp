@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/validate.hpp"
 
@@ -21,18 +22,18 @@ void RateMapSpec::validate() const {
   core::require(band_threshold > 0.0, "ratemap.band_threshold", band_threshold, "must be > 0");
 }
 
-BinnedSnapshot bin_snapshot(const Snapshot& s, int nx, int ny) {
+BinnedSnapshot bin_state(const Particles& p, const LeesEdwardsBox& box, std::int64_t step, double time,
+                         double strain, int nx, int ny) {
   BinnedSnapshot b;
-  b.step = s.step, b.time = s.time, b.strain = s.strain, b.rate = s.box.rate;
-  b.lx = s.box.lx, b.ly = s.box.ly, b.nx = nx, b.ny = ny;
+  b.step = step, b.time = time, b.strain = strain, b.rate = box.rate;
+  b.lx = box.lx, b.ly = box.ly, b.nx = nx, b.ny = ny;
   const std::size_t cells = std::size_t(nx) * std::size_t(ny);
   b.sum_vx.assign(cells, 0.0);
   b.count.assign(cells, 0.0);
-  const Particles& p = s.particles;
   double diameter = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     double x = p.x[i], y = p.y[i], vx = p.vx[i], sx = 0.0, sy = 0.0;
-    s.box.wrap(x, y, vx, sx, sy);  // a sheared image: wrapped position, v_x with the jump
+    box.wrap(x, y, vx, sx, sy);  // a sheared image: wrapped position, v_x with the jump
     const int ix = std::min(nx - 1, static_cast<int>(x / b.lx * double(nx)));
     const int iy = std::min(ny - 1, static_cast<int>(y / b.ly * double(ny)));
     const std::size_t c = std::size_t(ix) + std::size_t(nx) * std::size_t(iy);
@@ -42,6 +43,10 @@ BinnedSnapshot bin_snapshot(const Snapshot& s, int nx, int ny) {
   }
   b.mean_diameter = p.size() ? diameter / double(p.size()) : 0.0;
   return b;
+}
+
+BinnedSnapshot bin_snapshot(const Snapshot& s, int nx, int ny) {
+  return bin_state(s.particles, s.box, s.step, s.time, s.strain, nx, ny);
 }
 
 std::vector<std::filesystem::path> snapshot_files(const std::filesystem::path& dir) {
@@ -202,6 +207,30 @@ BandAge band_age(const Snapshot& s, const std::vector<std::uint8_t>& rows) {
   a.g_outside = a.outside ? sum_out / double(a.outside) : nan;
   a.ratio = (a.inside && a.outside && a.g_outside != 0.0) ? a.g_inside / a.g_outside : nan;
   return a;
+}
+
+void write_rate_map(const std::filesystem::path& path, const RateMap& m, double gdot) {
+  core::CsvWriter c(path, {"ix", "iy", "x", "y", "rate", "rate_over_gdot"});
+  for (int iy = 0; iy < m.ny; ++iy)
+    for (int ix = 0; ix < m.nx; ++ix) {
+      const double r = m.rate[std::size_t(ix) + std::size_t(m.nx) * std::size_t(iy)];
+      c.row({double(ix), double(iy), (ix + 0.5) * m.lx / m.nx, (iy + 1.0) * m.ly / m.ny, r,
+             gdot != 0.0 ? r / gdot : std::nan("")});
+    }
+  c.commit();
+}
+
+LiveRateMaps::LiveRateMaps(int nx, int ny, double window, std::function<void(const RateMap&)> done)
+    : nx_(nx), ny_(ny), window_(window), done_(std::move(done)) {}
+
+void LiveRateMaps::sample(const Engine& e, const Analysis&) {
+  snaps_.push_back(bin_state(e.particles(), e.box(), e.step_count(), e.time(), e.strain(), nx_, ny_));
+  const double span = snaps_.back().strain - snaps_.front().strain;
+  if (snaps_.size() < 2 || span < window_ - 1e-9 * std::max(1.0, std::abs(snaps_.back().strain))) return;
+  done_(rate_map(snaps_, 0, span));
+  BinnedSnapshot keep = std::move(snaps_.back());
+  snaps_.clear();
+  snaps_.push_back(std::move(keep));
 }
 
 }  // namespace md

@@ -97,6 +97,20 @@ for f in trace.csv windows.csv frames.bin aftershocks.csv aftershocks_control.cs
   check "kill -9 in the control, resumed: $f as without the kill" cmp -s "$tmp/k9_full/$f" "$tmp/k9/$f"
 done
 
+# md shear with md.live_ratemap: the maps during the run equal md ratemap's from the snapshots.
+"$bin" md shear --quiet --no-plot --from "$tmp/prep" --out "$tmp/live" --set md.strain=0.06 --set md.rate=0.01 \
+  --set md.live_ratemap=0.02 --set md.sample_every=10 --set md.snapshot_every=10 --set md.profile_bins=10 2>/dev/null
+"$bin" md ratemap --quiet --no-plot --in "$tmp/live" --set 'ratemap.windows=[0.02]' --set ratemap.bins_x=10 \
+  --set ratemap.bins_y=10 2>/dev/null
+check "live_windows.csv: 3 windows" test "$(rows "$tmp/live/live_windows.csv")" -eq 3
+check "the last live map equals the map from the snapshots" python3 -c "
+import csv
+a = list(csv.DictReader(open('$tmp/live/live_ratemap_2.csv'))); b = list(csv.DictReader(open('$tmp/live/ratemap/ratemap_0.csv')))
+assert len(a) == len(b) == 100
+for x, y in zip(a, b):
+    assert (x['rate'] == 'nan') == (y['rate'] == 'nan')
+    if x['rate'] != 'nan': assert abs(float(x['rate']) - float(y['rate'])) < 1e-12, (x, y)"
+
 # md defaults TOOL: each protocol's keys.
 check "md defaults ratestep" bash -c "'$bin' md defaults ratestep | grep -q '^\[ratestep\]'"
 check "md defaults stop has alpha = 0.8" bash -c "'$bin' md defaults stop | grep -q '^alpha = 0.8 '"
