@@ -1,3 +1,9 @@
-# compare: placeholder until the tier is built (an empty interface library keeps the CLI linking).
-add_library(compare INTERFACE)
-target_link_libraries(compare INTERFACE aging core)
+# compare: flow curves of every tier read back, fitted, mapped onto one another; the lever rule.
+add_library(compare
+  src/curves.cpp
+  src/fits.cpp
+  src/lever.cpp)
+target_include_directories(compare PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(compare
+  PUBLIC core
+  PRIVATE pt_model GSL::gsl agingshear_warnings)

@@ -10,5 +10,5 @@ add_library(layer_stack
   config.cpp)
 target_include_directories(layer_stack PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(layer_stack
-  PUBLIC pt_model aging core Eigen3::Eigen
+  PUBLIC pt_model aging core compare Eigen3::Eigen
   PRIVATE ode agingshear_warnings)

@@ -79,35 +79,29 @@ void merge_points(std::vector<SinglePoint>& c, const std::vector<SinglePoint>& m
 
 LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers,
                      double min_rate, double min_sigma) {
+  // The lever rule itself lives in compare/ (one implementation for every tier): the band-regime
+  // points' plateau, then gdot_0 on the reference curve's rising branch.
   LeverRule lr;
   if (single.size() < 2) return lr;
-  std::size_t imin = 0;
-  for (std::size_t i = 1; i < single.size(); ++i)
-    if (single[i].sigma_mean < single[imin].sigma_mean) imin = i;
-  lr.gdot_min = min_rate > 0 ? min_rate : single[imin].rate;
-  lr.sigma_min = min_rate > 0 ? min_sigma : single[imin].sigma_mean;
-  double s0 = 0.0;
-  for (const auto& r : stack)
-    if (r.window_sliding >= 1 && r.window_sliding <= kBandMaxShare * layers && r.drop_max < 0.1 * r.sigma_mean) {
-      s0 += r.sigma_mean;
-      ++lr.band_points;
-    }
-  if (lr.band_points == 0) return lr;
-  lr.sigma_0 = s0 / lr.band_points;
-  // the rising branch above the minimum: first crossing of sigma_0, log-linear in the rate
-  lr.gdot_0 = lr.gdot_min;
-  lr.ok = true;
-  if (lr.sigma_0 <= lr.sigma_min) return lr;
-  lr.ok = false;
-  for (std::size_t i = imin; i + 1 < single.size(); ++i) {
-    const double a = single[i].sigma_mean, b = single[i + 1].sigma_mean;
-    if (a <= lr.sigma_0 && b >= lr.sigma_0 && b > a) {
-      const double f = (lr.sigma_0 - a) / (b - a);
-      lr.gdot_0 = std::exp(std::log(single[i].rate) + f * (std::log(single[i + 1].rate) - std::log(single[i].rate)));
-      lr.ok = true;
-      break;
-    }
+  std::vector<double> rate, sigma;
+  for (const auto& q : single) rate.push_back(q.rate), sigma.push_back(q.sigma_mean);
+  const auto g = compare::gdot_0_on_rising_branch(rate, sigma, 0.0, min_rate, min_sigma);
+  lr.gdot_min = g.gdot_min;
+  lr.sigma_min = g.sigma_min;
+  std::vector<compare::BandPoint> pts;
+  for (const auto& r : stack) {
+    compare::BandPoint b;
+    b.rate = r.rate, b.sigma = r.sigma_mean, b.sem = r.sigma_sem, b.share = r.window_sliding / double(layers);
+    b.stick_slip = !(r.drop_max < 0.1 * r.sigma_mean);
+    pts.push_back(b);
   }
+  const auto plateau = compare::plateau_stress(pts, 1.0 / double(layers), kBandMaxShare);
+  lr.band_points = plateau.points;
+  if (!plateau.ok) return lr;
+  lr.sigma_0 = plateau.sigma_0.v;
+  const auto g0 = compare::gdot_0_on_rising_branch(rate, sigma, lr.sigma_0, min_rate, min_sigma);
+  lr.gdot_0 = g0.gdot_0;
+  lr.ok = g0.ok;
   return lr;
 }
 

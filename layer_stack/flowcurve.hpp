@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "compare/compare.hpp"
 #include "core/rng.hpp"
 #include "layer_stack/run.hpp"
 #include "layer_stack/solvers.hpp"
@@ -89,7 +90,7 @@ std::vector<SinglePoint> coupled_interface_curve(const StackParams& stack, const
 //! kBandMaxShare of the stack, in one band or several, and its largest stress drop is below a
 //! tenth of its mean stress (no stick-slip). Nearly uniform sliding (a few layers stuck) is left
 //! out: its sliding layers run faster than the band's, on the rising branch above the plateau.
-inline constexpr double kBandMaxShare = 0.9;
+inline constexpr double kBandMaxShare = compare::kBandMaxShare;
 LeverRule lever_rule(const std::vector<SinglePoint>& single, const std::vector<RunResult>& stack, int layers,
                      double min_rate = 0.0, double min_sigma = 0.0);
 

@@ -32,3 +32,5 @@ add_test(NAME cli_events COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/events_tes
 add_test(NAME cli_md_movie COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_movie_test.sh $<TARGET_FILE:agingshear>)
 # md ratestep / heal / stickslip / stop at 100 disks: files, a resume equal to the whole run, bad input.
 add_test(NAME cli_md_schedules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/md_schedules_test.sh $<TARGET_FILE:agingshear>)
+# agingshear compare: a small PT curve against the committed MD curve, a curve with itself, bad input.
+add_test(NAME cli_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_test.sh $<TARGET_FILE:agingshear>)
