@@ -28,7 +28,7 @@ std::string compare_defaults() {
   return R"([compare]
 # agingshear compare RUN_OR_FILE...: flow curves of pt, stack and md flowcurve runs (folders or CSV files)
 reference = "auto"        # the units of the chart and the report: auto (md if given, else the first input), or an input's label (pt, stack, md, md-2, file, ...)
-map_on = "both"           # the curves a map is fitted on, matched by aging: aging, noaging or both (those present)
+map_on = "aging"          # the curves the map used is fitted on, matched by aging: aging, noaging or both (those present; all there are when none of these)
 map_share_min = 0.0       # only reference points whose band share is at least this enter the map (uniform flow: 0.9); 0 = all, in [0, 1]
 map_scan_decades = 4.0    # log10 c scanned in [-d, d] for the map's start, in (0, 12]
 map_scan_points = 161     # points of that scan, in [3, 1e5]
@@ -141,9 +141,22 @@ struct Row {
   std::string observable;
   std::vector<std::optional<cmp::Value>> values;  // per input
   std::string verdict, reason;
+  //! per input: the value through the map without the map's own errors, for comparing inputs that
+  //! share one map (their map errors are the same and cancel); empty: as values
+  std::vector<std::optional<cmp::Value>> bare = {};
 };
 
+// The map without its errors.
+cmp::AffineMap bare_map(cmp::AffineMap m) {
+  m.cov.fill(0.0);
+  m.a.err = m.b.err = m.log10_c.err = 0.0;
+  return m;
+}
+
 // The mean field's value against each other input's: holds when every one agrees within tol.
+// `group[i]`: whose map input i uses (inputs of one group share their map's errors).
+std::vector<std::size_t> g_group;
+
 void judge(Row& r, std::size_t mf, const std::vector<Input>& in, double tol, const std::string& missing = "") {
   if (mf >= in.size() || !r.values[mf]) {
     r.verdict = "-";
@@ -156,7 +169,8 @@ void judge(Row& r, std::size_t mf, const std::vector<Input>& in, double tol, con
   for (std::size_t i = 0; i < in.size(); ++i) {
     if (i == mf || !r.values[i]) continue;
     const auto v = *r.values[i];
-    const double err = std::hypot(m.err, v.err);
+    const bool shared = !r.bare.empty() && r.bare[i] && r.bare[mf] && g_group.size() == in.size() && g_group[i] == g_group[mf];
+    const double err = shared ? std::hypot(r.bare[mf]->err, r.bare[i]->err) : std::hypot(m.err, v.err);
     const double z = err > 0 ? std::abs(m.v - v.v) / err : (m.v == v.v ? 0.0 : INFINITY);
     ++compared;
     const std::string t = in[i].label + " " + fmt(v.v) + " against " + fmt(m.v) + " (" +
@@ -171,6 +185,7 @@ void judge(Row& r, std::size_t mf, const std::vector<Input>& in, double tol, con
   r.verdict = fails.empty() ? "mean field holds" : "mean field fails here";
   r.reason = fails.empty() ? holds : fails;
   while (!r.reason.empty() && (r.reason.back() == ' ' || r.reason.back() == ';')) r.reason.pop_back();
+  r.reason += missing;
 }
 
 void run_compare(RunOptions opt, const std::vector<std::string>& args) {
@@ -221,40 +236,79 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
     }
   if (mf == in.size() && in[ref].tier == cmp::Tier::pt) mf = ref;
 
-  // Maps of every input onto the reference (the reference onto itself is the identity).
+  // Maps of every input onto the reference (the reference onto itself is the identity): the one
+  // fitted on the curves compare.map_on names (all the pairs there are, if none of those), used for
+  // the chart and the table; and, where both curves exist, the maps fitted on each alone (maps.csv).
+  std::vector<cmp::FlowCurve> ref_points;  // the reference's curves as they enter the maps
+  for (const auto& c : in[ref].curves) ref_points.push_back(map_points(c, S.map_share_min));
+  auto ref_curve = [&](bool aging) -> const cmp::FlowCurve* {
+    for (const auto& c : ref_points)
+      if (c.aging == aging) return &c;
+    return nullptr;
+  };
+  // which: "aging", "noaging" or "both"; names the pairs used in `on`
+  auto fit_on = [&](std::size_t i, const std::string& which, std::string& on) {
+    std::vector<std::pair<const cmp::FlowCurve*, const cmp::FlowCurve*>> pairs;
+    on.clear();
+    for (bool aging : {true, false}) {
+      if ((which == "aging" && !aging) || (which == "noaging" && aging)) continue;
+      const auto* a = in[i].curve(aging);
+      const auto* b = ref_curve(aging);
+      if (!a || !b) continue;
+      pairs.push_back({a, b});
+      on += (on.empty() ? "" : "+") + std::string(aging ? "aging" : "noaging");
+    }
+    if (pairs.empty()) return cmp::AffineMap{};
+    return cmp::fit_map(pairs, S.map);
+  };
   std::vector<cmp::AffineMap> maps(in.size());
   std::vector<std::string> map_on(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    if (i == ref) {
+  g_group.assign(in.size(), 0);
+  for (std::size_t i = 0; i < in.size(); ++i) g_group[i] = i;
+  struct AltMap {
+    std::size_t input;
+    std::string on;
+    cmp::AffineMap m;
+  };
+  std::vector<AltMap> alt;
+  // Two inputs with the same PT element (pt and stack runs of the same k0 and wells) share their units.
+  auto same_units = [&](std::size_t i, std::size_t j) {
+    const auto& e = in[i].curves.front().element;
+    return !e.empty() && e == in[j].curves.front().element;
+  };
+  // The inputs that share units with the reference take the identity; those that share with the
+  // mean field take its map (fitted first).
+  std::vector<std::size_t> order;
+  if (mf < in.size()) order.push_back(mf);
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (i != mf) order.push_back(i);
+  for (const std::size_t i : order) {
+    if (i == ref || same_units(i, ref)) {
       maps[i] = cmp::identity_map();
-      map_on[i] = "reference";
+      map_on[i] = i == ref ? "reference" : "the reference's units (same PT element)";
+      g_group[i] = ref;
       continue;
     }
-    std::vector<cmp::FlowCurve> refs;
-    refs.reserve(2);
-    std::vector<std::pair<const cmp::FlowCurve*, const cmp::FlowCurve*>> pairs;
-    for (bool aging : {true, false}) {
-      if ((S.map_on == "aging" && !aging) || (S.map_on == "noaging" && aging)) continue;
-      const auto* a = in[i].curve(aging);
-      const auto* b = in[ref].curve(aging);
-      if (!a || !b) continue;
-      refs.push_back(map_points(*b, S.map_share_min));
-      map_on[i] += (map_on[i].empty() ? "" : "+") + std::string(aging ? "aging" : "noaging");
+    if (mf < in.size() && i != mf && same_units(i, mf)) {
+      maps[i] = maps[mf];
+      map_on[i] = in[mf].label + "'s map (same PT element)";
+      g_group[i] = mf;
+      continue;
     }
-    std::size_t k = 0;
-    for (bool aging : {true, false}) {
-      if ((S.map_on == "aging" && !aging) || (S.map_on == "noaging" && aging)) continue;
-      const auto* a = in[i].curve(aging);
-      if (!a || !in[ref].curve(aging)) continue;
-      pairs.push_back({a, &refs[k++]});
-    }
-    if (pairs.empty())
+    maps[i] = fit_on(i, S.map_on, map_on[i]);
+    if (map_on[i].empty()) maps[i] = fit_on(i, "both", map_on[i]);
+    if (map_on[i].empty())
       throw core::Error("compare: " + in[i].label + " (" + in[i].path.string() + ") and the reference " + in[ref].label +
-                        " have no curves to map with compare.map_on = " + S.map_on);
-    maps[i] = cmp::fit_map(pairs, S.map);
+                        " have no curves of the same kind (aging, no aging) to map");
     if (!maps[i].ok)
       throw core::Error("compare: cannot map " + in[i].label + " (" + in[i].path.string() + ") onto " + in[ref].label +
-                        ": " + maps[i].why + " (their rates do not overlap enough; see compare.map_scan_decades)");
+                        " (" + map_on[i] + "): " + maps[i].why + " (their rates do not overlap enough; see compare.map_scan_decades)");
+    for (const std::string w : {"aging", "noaging", "both"}) {
+      std::string on;
+      auto m = fit_on(i, w, on);
+      if (!on.empty() && on != map_on[i] && (w != "both" || on.find('+') != std::string::npos))
+        alt.push_back({i, on, m});
+    }
   }
 
   // Read off every curve.
@@ -271,14 +325,18 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
   // The table of observables in the reference's units.
   std::vector<Row> rows;
   auto row = [&](const std::string& name) -> Row& {
-    rows.push_back({name, std::vector<std::optional<cmp::Value>>(in.size()), "", ""});
+    rows.push_back({name, std::vector<std::optional<cmp::Value>>(in.size()), "", "",
+                    std::vector<std::optional<cmp::Value>>(in.size())});
     return rows.back();
   };
   const std::string ref_label = in[ref].label;
   {
     Row& r = row("yield stress sigma_c (Herschel-Bulkley, no aging)");
     for (std::size_t i = 0; i < in.size(); ++i)
-      if (const auto* o = observed(i, false); o && o->hb.ok) r.values[i] = cmp::map_stress(maps[i], o->hb.sigma_c);
+      if (const auto* o = observed(i, false); o && o->hb.ok) {
+        r.values[i] = cmp::map_stress(maps[i], o->hb.sigma_c);
+        r.bare[i] = cmp::map_stress(bare_map(maps[i]), o->hb.sigma_c);
+      }
     judge(r, mf, in, S.tolerance);
     Row& n = row("Herschel-Bulkley exponent n (no aging)");
     for (std::size_t i = 0; i < in.size(); ++i)
@@ -294,6 +352,7 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
       if (!o) continue;
       if (o->min.reentrant) {
         r.values[i] = cmp::map_rate(maps[i], o->min.rate);
+        r.bare[i] = cmp::map_rate(bare_map(maps[i]), o->min.rate);
       } else {
         const auto* c = in[i].curve(true);
         const bool falling_top = c->sigma.back() < c->sigma[c->size() - 2];
@@ -304,7 +363,10 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
     judge(r, mf, in, S.tolerance, no_min);
     s = &row("reentrant minimum: stress");
     for (std::size_t i = 0; i < in.size(); ++i)
-      if (const auto* o = observed(i, true); o && o->min.reentrant) s->values[i] = cmp::map_stress(maps[i], o->min.sigma);
+      if (const auto* o = observed(i, true); o && o->min.reentrant) {
+        s->values[i] = cmp::map_stress(maps[i], o->min.sigma);
+        s->bare[i] = cmp::map_stress(bare_map(maps[i]), o->min.sigma);
+      }
     judge(*s, mf, in, S.tolerance, no_min);
     Row& d = row("depth sigma(lowest rate) - sigma_min");
     for (std::size_t i = 0; i < in.size(); ++i)
@@ -358,9 +420,7 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
     L.meas = cmp::measured_lever(*c, S.stick_slip_ratio);
     if (mf < in.size() && in[mf].curve(true)) {
       const auto* P = in[mf].curve(true);
-      const bool same_units = (in[i].tier == cmp::Tier::stack || in[i].tier == cmp::Tier::pt) &&
-                              in[mf].tier == cmp::Tier::pt;  // the stack is N PT interfaces: PT's units
-      if (same_units) {
+      if (same_units(i, mf)) {  // the stack is N PT interfaces of the same element: PT's units
         L.map = cmp::identity_map();
       } else if (i == ref) {
         L.map = maps[mf];
@@ -481,15 +541,17 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
     w.commit();
   }
   {
-    core::CsvWriter w(run.file("maps.csv"), {"curve", "reference", "fit_on", "a", "a_err", "b", "b_err", "c", "log10_c",
-                                             "log10_c_err", "chi2_dof", "points"});
-    for (std::size_t i = 0; i < in.size(); ++i) {
-      const auto& m = maps[i];
-      w.row_text({in[i].label, ref_label, map_on[i], core::format_double(m.a.v), core::format_double(m.a.err),
+    core::CsvWriter w(run.file("maps.csv"), {"curve", "reference", "fit_on", "used", "a", "a_err", "b", "b_err", "c",
+                                             "log10_c", "log10_c_err", "chi2_dof", "points"});
+    auto put = [&](std::size_t i, const std::string& on, const cmp::AffineMap& m, bool used) {
+      w.row_text({in[i].label, ref_label, on, used ? "1" : "0", core::format_double(m.a.v), core::format_double(m.a.err),
                   core::format_double(m.b.v), core::format_double(m.b.err), core::format_double(m.c),
                   core::format_double(m.log10_c.v), core::format_double(m.log10_c.err), core::format_double(m.chi2_dof),
                   std::to_string(m.points)});
-    }
+    };
+    for (std::size_t i = 0; i < in.size(); ++i) put(i, map_on[i], maps[i], true);
+    for (const auto& x : alt)
+      if (x.m.ok) put(x.input, x.on, x.m, false);
     w.commit();
     core::CsvWriter r(run.file("residuals.csv"), {"curve", "reference", "aging", "rate", "sigma", "mapped", "residual"});
     for (std::size_t i = 0; i < in.size(); ++i) {
@@ -574,11 +636,21 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
     md << "sigma_" << ref_label << " = a sigma + b, gdot_" << ref_label
        << " = c gdot, fitted by weighted least squares on the curves named (errors: 1 sd, scaled by sqrt(chi2/dof) when above 1).\n\n";
     md << "| curve | fitted on | a | b | c | log10 c | chi2/dof | points |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    auto map_row = [&](std::size_t i, const std::string& on, const cmp::AffineMap& m, bool used) {
+      if (!m.ok) {
+        md << "| " << in[i].label << " | " << on << " | no map: " << m.why << " | | | | | |\n";
+        return;
+      }
+      const bool degenerate = m.a.err > std::abs(m.a.v);
+      md << "| " << in[i].label << " | " << (used ? "**" + on + "** (used)" : on) << (degenerate ? " (degenerate: a and c trade off)" : "")
+         << " | " << fmt(m.a) << " | " << fmt(m.b) << " | " << fmt(m.c) << " | " << fmt(m.log10_c) << " | "
+         << fmt(m.chi2_dof, 3) << " | " << m.points << " |\n";
+    };
     for (std::size_t i = 0; i < in.size(); ++i) {
       if (i == ref) continue;
-      const auto& m = maps[i];
-      md << "| " << in[i].label << " | " << map_on[i] << " | " << fmt(m.a) << " | " << fmt(m.b) << " | " << fmt(m.c) << " | "
-         << fmt(m.log10_c) << " | " << fmt(m.chi2_dof, 3) << " | " << m.points << " |\n";
+      map_row(i, map_on[i], maps[i], true);
+      for (const auto& x : alt)
+        if (x.input == i) map_row(i, x.on, x.m, false);
     }
     md << "\n## Observables\n\n";
     md << "Values in " << ref_label << "'s units after the map (exponents, decades and ratios need no map). Verdict: the "

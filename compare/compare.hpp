@@ -32,6 +32,9 @@ struct FlowCurve {
   std::vector<double> band_rate;  //!< the band's inner rate per point (empty: not measured)
   std::vector<double> drop_max;   //!< the largest stress drop per point (stack; empty: not measured)
   double system_size = 0.0;       //!< L in layers or disk diameters
+  //! The PT element's parameters ("k0=0.3 delta=0.5..1.5 parabolic", from run.json's pt.* or stack.*):
+  //! curves with the same element share their units (the stack is N PT interfaces); empty for the others.
+  std::string element;
   std::size_t size() const { return rate.size(); }
 };
 
@@ -85,8 +88,9 @@ double sigma_at(const FlowCurve& c, double rate, double* sem = nullptr);
 //! The affine map of curve A onto curve B: sigma_B = a sigma_A + b, gdot_B = c gdot_A. Fitted by GSL
 //! nonlinear least squares on (a, b, log10 c), residual per point of B inside A's mapped rates
 //! r_i = (sigma_B,i - a sigma_A(gdot_B,i / c) - b) / sqrt(sem_B,i^2 + a^2 sem_A^2), started from a
-//! scan of log10 c with (a, b) by weighted linear least squares. Errors from the covariance,
-//! scaled by sqrt(max(1, chi2/dof)).
+//! scan of log10 c with (a, b) by weighted linear least squares (among the c that bring the most
+//! points of B inside A's mapped rates, the least chi2/dof; that set of points is then kept).
+//! Errors from the covariance, scaled by sqrt(max(1, chi2/dof)).
 struct MapParams {
   double scan_decades = 4.0;  //!< log10 c scanned in [-scan_decades, +scan_decades] around 0
   int scan_points = 161;

@@ -160,11 +160,21 @@ std::vector<FlowCurve> load(const fs::path& in) {
   } else {
     files.push_back(in);
   }
+  std::string element;  // the PT element of a pt or stack run
+  if (tier == Tier::pt || tier == Tier::stack) {
+    const std::string sec = tier == Tier::pt ? "pt" : "stack";
+    const auto *k0 = param(rj, sec, "k0"), *lo = param(rj, sec, "delta_min"), *hi = param(rj, sec, "delta_max"),
+               *ls = param(rj, sec, "landscape");
+    if (k0 && lo && hi && k0->is_number() && lo->is_number() && hi->is_number())
+      element = "k0=" + core::format_double(k0->get<double>()) + " delta=" + core::format_double(lo->get<double>()) + ".." +
+                core::format_double(hi->get<double>()) + (ls && ls->is_string() ? " " + ls->get<std::string>() : "");
+  }
   std::vector<FlowCurve> out;
   for (const auto& f : files) {
     const bool noaging = f.filename() == "flowcurve_noaging.csv";
     FlowCurve c = read_curve_file(f, tier, noaging ? false : aged_kind);
     c.label = tier_name(tier) + (c.aging ? "" : " noaging");
+    c.element = element;
     if (tier == Tier::pt && c.aging && f.filename() == "flowcurve.csv" &&
         fs::is_regular_file(folder / "minimum.csv", ec)) {  // the rates added around the minimum
       const auto m = read_curve_file(folder / "minimum.csv", tier, true);

@@ -225,13 +225,24 @@ AffineMap fit_map(const std::vector<std::pair<const FlowCurve*, const FlowCurve*
     if (sA) *sA = s;
     return std::sqrt(B.sem[q.j] * B.sem[q.j] + a * a * semA * semA) + sem_floor(B);
   };
-  // the scan: log10 c on a grid, (a, b) by weighted linear least squares at each
-  double best_score = std::numeric_limits<double>::infinity(), best_l = 0, best_a = 1, best_b = 0;
+  // the scan: log10 c on a grid, (a, b) by weighted linear least squares at each. Among the c that
+  // bring the most reference points inside the mapped curve's rates, the one of least chi2/dof (a
+  // small overlap would always fit).
   const std::size_t need = std::size_t(std::max(mp.min_points, 3));
+  std::vector<double> grid(std::size_t(mp.scan_points));
+  std::size_t most = 0;
   for (int g = 0; g < mp.scan_points; ++g) {
-    const double l = -mp.scan_decades + 2 * mp.scan_decades * g / double(mp.scan_points - 1);
+    grid[std::size_t(g)] = -mp.scan_decades + 2 * mp.scan_decades * g / double(mp.scan_points - 1);
+    most = std::max(most, inside(grid[std::size_t(g)]).size());
+  }
+  if (most < need) {
+    m.why = "fewer than " + std::to_string(need) + " points of the reference lie inside the mapped curve's rates";
+    return m;
+  }
+  double best_score = std::numeric_limits<double>::infinity(), best_l = 0, best_a = 1, best_b = 0;
+  for (const double l : grid) {
     const auto pts = inside(l);
-    if (pts.size() < need) continue;
+    if (pts.size() < most) continue;
     double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
     std::vector<double> xs(pts.size()), ws(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -250,11 +261,11 @@ AffineMap fit_map(const std::vector<std::pair<const FlowCurve*, const FlowCurve*
       const double y = pairs[pts[i].pair].second->sigma[pts[i].j];
       chi += ws[i] * (y - a * xs[i] - b) * (y - a * xs[i] - b);
     }
-    const double score = chi / double(pts.size() - 2) / double(pts.size());  // favour the wider overlap
+    const double score = chi / double(pts.size() - 2);
     if (score < best_score) best_score = score, best_l = l, best_a = a, best_b = b;
   }
   if (!std::isfinite(best_score)) {
-    m.why = "fewer than " + std::to_string(need) + " points of the reference lie inside the mapped curve's rates";
+    m.why = "no map with a > 0 (the curves fall where the other rises)";
     return m;
   }
   const auto pts = inside(best_l);
