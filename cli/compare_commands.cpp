@@ -34,7 +34,7 @@ map_scan_decades = 4.0    # log10 c scanned in [-d, d] for the map's start, in (
 map_scan_points = 161     # points of that scan, in [3, 1e5]
 map_min_points = 3        # reference points inside the mapped curve's rates at least, in [3, 1000]
 bootstrap = 200           # refits over curves redrawn within their sem (errors of the fits and the minimum), in [0, 1e5]
-hb_rate_max = 0.0         # the Herschel-Bulkley fit uses the no-aging points up to this rate; 0 = all, >= 0
+hb_rate_max = 0.1         # the Herschel-Bulkley fit uses the no-aging points up to this rate (in the curve's own units; pt.fit_rate_max is 0.1 too); 0 = all, >= 0
 stick_slip_ratio = 0.1    # a point with dsigma >= this * sigma stick-slips (not a band point; the stack uses its drop_max), > 0
 lever_sigma_0 = "measured"  # the plateau of the mean-field lever rule: measured (the banded tier's band points) or minimum (the mean-field curve's minimum)
 tolerance = 2.0           # a value agrees when within this many combined errors, > 0
@@ -441,6 +441,8 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
         L.pred_ok = g.ok;
         L.sigma_0_used = use_meas ? L.meas.plateau.sigma_0 : ms;
         const bool at_min = !(s0 > g.sigma_min);
+        if (use_meas && at_min) L.sigma_0_from = "the mean field's minimum (the measured band plateau lies below it)";
+        else if (use_meas) L.sigma_0_from = "the measured band plateau on the mean field's rising branch";
         L.gdot_0_pred = {g.gdot_0, at_min && mr.v > 0 ? mr.err : g.gdot_0 * std::log(10.0) * L.map.log10_c.err};
         if (L.pred_ok) {
           double rel = 0, ab = 0;

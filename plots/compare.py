@@ -96,10 +96,16 @@ if lev:
         g0m = num(pts[0]["gdot_0_measured"])
         lo, hi = min(x) / 1.5, max(x) * 1.5
         grid = [lo * (hi / lo) ** (k / 200) for k in range(201)]
+        floor = min(v for v in share if v > 0) / 3 if any(v > 0 for v in share) else 1e-3
+
+        def line(g0, style, text):
+            gx = [g for g in grid if g / g0 >= floor]
+            ax.plot(gx, [min(1, g / g0) for g in gx], style, label=text % g0)
+
         if math.isfinite(g0p):
-            ax.plot(grid, [min(1, g / g0p) for g in grid], "b-", label="mean field: gdot_0 = %.3g" % g0p)
+            line(g0p, "b-", "mean field: gdot_0 = %.3g")
         if math.isfinite(g0m):
-            ax.plot(grid, [min(1, g / g0m) for g in grid], "k:", label="measured band rate: gdot_0 = %.3g" % g0m)
+            line(g0m, "k:", "measured band rate: gdot_0 = %.3g")
         ax.plot([], [], "o", color=colour(name), label="band regime")
         ax.plot([], [], "o", color=colour(name), mfc="none", label="stick-slip or uniform")
         ax.set_xscale("log")
@@ -108,5 +114,5 @@ if lev:
         ax.set_ylabel("band share delta / L" + (" (L = %.4g)" % L if L > 0 else ""))
         ax.set_title(name + ": lever rule delta / L = gdot / gdot_0")
         ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="lower right")
     save(fig, os.path.join(out, "compare_lever.png"))
