@@ -39,6 +39,19 @@ stick_slip_ratio = 0.1    # a point with dsigma >= this * sigma stick-slips (not
 lever_sigma_0 = "measured"  # the plateau of the mean-field lever rule: measured (the banded tier's band points) or minimum (the mean-field curve's minimum)
 tolerance = 2.0           # a value agrees when within this many combined errors, > 0
 lever_tolerance = 0.25    # the lever rule holds when the mean |predicted - measured| width is at most this share of the measured, > 0
+# Fitting the mean field to the reference's aging curve (seconds of PT for hours of MD): GSL Nelder-Mead over
+# (k0, gmax, tau, spread) of exp_saturation PT, wells uniform in [1 - spread, 1 + spread], each curve mapped by the map above
+fit_pt = false            # run the fit (about 100 PT flow curves: tens of seconds)
+fit_k0 = 0.3              # the start: spring constant, > 0
+fit_gmax = 4.0            # the start: gmax, > 1
+fit_tau = 10.0            # the start: tau, > 0
+fit_spread = 0.5          # the start: well widths uniform in [1 - spread, 1 + spread] (the paper's [0.5, 1.5]), in (0, 1)
+fit_rate_min = 1e-4       # the PT curve's rates, log-spaced from fit_rate_min ...
+fit_rate_max = 30.0       # ... to fit_rate_max
+fit_rate_points = 25      # ... in this many points, in [5, 1000]
+fit_wells = 600           # wells per rate and seed (after 100 transient ones), >= 50
+fit_seeds = 2             # landscapes per rate (the same at every evaluation), >= 1
+fit_max_evals = 100       # flow curves at most, in [5, 1e5]
 )";
 }
 
@@ -47,6 +60,8 @@ struct Settings {
   double map_share_min = 0.0, hb_rate_max = 0.0, stick_slip_ratio = 0.1, tolerance = 2.0, lever_tolerance = 0.25;
   int bootstrap = 200;
   cmp::MapParams map;
+  bool fit_pt = false;
+  cmp::PtFitParams fit;
 };
 
 Settings settings_of(const core::Config& cfg) {
@@ -73,6 +88,19 @@ Settings settings_of(const core::Config& cfg) {
   core::require(s.tolerance > 0, "compare.tolerance", s.tolerance, "must be > 0");
   s.lever_tolerance = cfg.get_double("compare.lever_tolerance");
   core::require(s.lever_tolerance > 0, "compare.lever_tolerance", s.lever_tolerance, "must be > 0");
+  s.fit_pt = cfg.get_bool("compare.fit_pt");
+  s.fit.k0 = cfg.get_double("compare.fit_k0");
+  s.fit.gmax = cfg.get_double("compare.fit_gmax");
+  s.fit.tau = cfg.get_double("compare.fit_tau");
+  s.fit.spread = cfg.get_double("compare.fit_spread");
+  s.fit.rate_min = cfg.get_double("compare.fit_rate_min");
+  s.fit.rate_max = cfg.get_double("compare.fit_rate_max");
+  auto int_of = [&](const char* key) { return int(std::clamp<std::int64_t>(cfg.get_int(key), -1, 1 << 30)); };
+  s.fit.rate_points = int_of("compare.fit_rate_points");
+  s.fit.wells = int_of("compare.fit_wells");
+  s.fit.seeds = int_of("compare.fit_seeds");
+  s.fit.max_evals = int_of("compare.fit_max_evals");
+  s.fit.validate("compare.");
   return s;
 }
 
@@ -505,6 +533,16 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  // The mean field fitted to the reference's aging curve.
+  std::optional<cmp::PtFit> fit;
+  if (S.fit_pt) {
+    const auto* target = in[ref].curve(true);
+    if (!target || in[ref].tier == cmp::Tier::pt)
+      throw core::Error("compare.fit_pt: the reference (" + ref_label + ") must be a tier other than pt with an aging curve");
+    fit = cmp::fit_pt(*target, S.fit, S.map, opt.seed);
+    if (!fit->ok) throw core::Error("compare.fit_pt: the best PT curve could not be mapped onto " + ref_label);
+  }
+
   // Files.
   if (opt.out.empty()) opt.out = "runs/compare";
   RunContext run("compare", compare_defaults(), opt);
@@ -587,6 +625,12 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
           w.row_text({c.label, cmp::tier_name(c.tier), c.aging ? "1" : "0", core::format_double(m.rate[j]),
                       core::format_double(m.sigma[j]), core::format_double(m.std[j]), core::format_double(m.sem[j])});
       }
+    if (fit) {
+      const auto m = cmp::apply_map(fit->curve, fit->map);
+      for (std::size_t j = 0; j < m.size(); ++j)
+        w.row_text({"pt fit", "pt", "1", core::format_double(m.rate[j]), core::format_double(m.sigma[j]),
+                    core::format_double(m.std[j]), core::format_double(m.sem[j])});
+    }
     w.commit();
   }
   {
@@ -610,6 +654,17 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
       }
     }
     w.commit();
+  }
+  if (fit) {
+    core::CsvWriter w(run.file("fit_pt.csv"), {"eval", "k0", "gmax", "tau", "spread", "chi2_dof"});
+    for (std::size_t k = 0; k < fit->evals.size(); ++k) {
+      const auto& e = fit->evals[k];
+      w.row({double(k), e.k0, e.gmax, e.tau, e.spread, e.chi2_dof});
+    }
+    w.commit();
+    core::CsvWriter r(run.file("fit_residuals.csv"), {"rate", "sigma", "mapped", "residual"});
+    for (const auto& q : fit->map.residuals) r.row({q.rate, q.sigma, q.mapped, q.residual});
+    r.commit();
   }
   std::vector<Row> all = rows;
   all.insert(all.end(), lever_rows.begin(), lever_rows.end());
@@ -668,6 +723,23 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
       for (std::size_t i = 0; i < in.size(); ++i) md << " " << (r.values[i] ? fmt(*r.values[i]) : "-") << " |";
       md << " " << r.verdict << " | " << r.reason << " |\n";
     }
+    if (fit) {
+      const auto& f = *fit;
+      md << "\n## The mean field fitted to " << ref_label << "\n\n";
+      md << "PT (exp_saturation, wells uniform in [1 - spread, 1 + spread]) fitted by Nelder-Mead to " << ref_label
+         << "'s aging curve through the map, " << f.evals.size() << " flow curves in " << fmt(f.seconds, 3)
+         << " s: chi2/dof " << fmt(f.chi2_dof_start, 4) << " at the start (k0 = " << fmt(S.fit.k0) << ", gmax = "
+         << fmt(S.fit.gmax) << ", tau = " << fmt(S.fit.tau) << ", spread = " << fmt(S.fit.spread) << "), "
+         << fmt(f.chi2_dof, 4) << " at the best, over " << f.map.points << " points with " << fmt(f.dof, 3)
+         << " degrees of freedom (points - 3 map - 4 PT parameters" << (f.dof <= 0 ? ": none, so the curve does not constrain the parameters; the errors below are the local curvature only" : "")
+         << "; `fit_pt.csv`, `fit_residuals.csv`; the curve `pt fit` in `curves.csv`).\n\n";
+      md << "| parameter | best | error (from the curvature of chi2) |\n| --- | --- | --- |\n";
+      md << "| k0 | " << fmt(f.k0.v) << " | " << fmt(f.k0.err, 2) << " |\n| gmax | " << fmt(f.gmax.v) << " | "
+         << fmt(f.gmax.err, 2) << " |\n| tau | " << fmt(f.tau.v) << " | " << fmt(f.tau.err, 2) << " |\n| spread | "
+         << fmt(f.spread.v) << " | " << fmt(f.spread.err, 2) << " |\n";
+      md << "| map a, b, c | " << fmt(f.map.a.v) << ", " << fmt(f.map.b.v) << ", " << fmt(f.map.c) << " | " << fmt(f.map.a.err, 2)
+         << ", " << fmt(f.map.b.err, 2) << ", log10 c +- " << fmt(f.map.log10_c.err, 2) << " |\n";
+    }
     md << "\nFiles: `compare.csv` (this table), `observables.csv` (every curve, own and reference units), `maps.csv`, "
           "`residuals.csv` (the map at every reference point), `curves.csv` (every curve in the reference's units), "
           "`lever.csv` (band shares measured and predicted); `compare_curves.png`, `compare_lever.png`.\n";
@@ -700,6 +772,13 @@ void run_compare(RunOptions opt, const std::vector<std::string>& args) {
   info.result("verdicts_holds", holds);
   info.result("verdicts_fails", fails);
   info.result("compare_seconds", seconds);
+  if (fit) {
+    const auto& f = *fit;
+    info.result("fit_pt", {{"k0", f.k0.v}, {"k0_err", f.k0.err}, {"gmax", f.gmax.v}, {"gmax_err", f.gmax.err},
+                           {"tau", f.tau.v}, {"tau_err", f.tau.err}, {"spread", f.spread.v}, {"spread_err", f.spread.err},
+                           {"chi2_dof", f.chi2_dof}, {"dof", f.dof}, {"chi2_dof_start", f.chi2_dof_start}, {"a", f.map.a.v},
+                           {"b", f.map.b.v}, {"c", f.map.c}, {"evaluations", f.evals.size()}, {"seconds", f.seconds}});
+  }
   run.plot("compare.py", {run.out.string(), ref_label});
   run.finish("compare: " + std::to_string(in.size()) + " inputs in " + ref_label + "'s units, " + std::to_string(holds) +
              " observables where the mean field holds, " + std::to_string(fails) + " where it fails (" + fmt(seconds, 3) +

@@ -2,7 +2,8 @@
 add_library(compare
   src/curves.cpp
   src/fits.cpp
-  src/lever.cpp)
+  src/lever.cpp
+  src/fit_pt.cpp)
 target_include_directories(compare PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(compare
   PUBLIC core

@@ -87,7 +87,8 @@ double sigma_at(const FlowCurve& c, double rate, double* sem = nullptr);
 
 //! The affine map of curve A onto curve B: sigma_B = a sigma_A + b, gdot_B = c gdot_A. Fitted by GSL
 //! nonlinear least squares on (a, b, log10 c), residual per point of B inside A's mapped rates
-//! r_i = (sigma_B,i - a sigma_A(gdot_B,i / c) - b) / sqrt(sem_B,i^2 + a^2 sem_A^2), started from a
+//! r_i = (sigma_B,i - a sigma_A(gdot_B,i / c) - b) / sqrt(sem_B,i^2 + a_w^2 sem_A^2) (a_w: 0, then the
+//! fitted |a|, held fixed within each fit so that a cannot grow to hide a misfit), started from a
 //! scan of log10 c with (a, b) by weighted linear least squares (among the c that bring the most
 //! points of B inside A's mapped rates, the least chi2/dof; that set of points is then kept).
 //! Errors from the covariance, scaled by sqrt(max(1, chi2/dof)).
@@ -162,5 +163,36 @@ struct MeasuredLever {
   std::vector<BandPoint> points;  //!< every point of the curve, with its classification
 };
 MeasuredLever measured_lever(const FlowCurve& c, double stick_slip_ratio);
+
+//! Fitting the mean field to a curve: the PT parameters whose aging flow curve (tier 1's public
+//! pt::flow_curve, exact solver, common random numbers) mapped onto `target` by fit_map has the least
+//! chi2/dof, by GSL's Nelder-Mead simplex (gsl_multimin_fminimizer_nmsimplex2) in
+//! x = (ln k0, ln(gmax - 1), ln tau, logit w), the law exp_saturation, the wells uniform in
+//! [1 - w, 1 + w]: their mean width is not fitted, since scaling it by l scales sigma by l and the
+//! rates by l, which the map absorbs (a, c). Each parameter's error: from the curvature of chi2 at
+//! the best point (central differences in x), scaled by sqrt(max(1, chi2/dof)): local, and small
+//! where the objective is rough (the curves' noise) or the fit has few degrees of freedom.
+struct PtFitParams {
+  double k0 = 0.3, gmax = 4.0, tau = 10.0, spread = 0.5;  //!< the start (the paper's PT)
+  double rate_min = 1e-4, rate_max = 30.0;                 //!< the PT curve's rates, log-spaced
+  int rate_points = 25;
+  int wells = 600, seeds = 2;                              //!< per rate (after 100 transient wells)
+  int max_evals = 100;                                     //!< flow curves at most
+  void validate(const std::string& prefix) const;
+};
+struct PtFitEval {
+  double k0 = 0, gmax = 0, tau = 0, spread = 0, chi2_dof = 0;
+};
+struct PtFit {
+  bool ok = false;
+  Value k0, gmax, tau, spread;  //!< the best fit and its errors
+  AffineMap map;                //!< of the best curve onto the target
+  FlowCurve curve;              //!< the best PT curve (its own units)
+  double chi2_dof_start = 0.0;
+  double chi2_dof = 0.0, dof = 0.0;  //!< at the best: dof = points - 3 (map) - 4 (PT)
+  std::vector<PtFitEval> evals;
+  double seconds = 0.0;
+};
+PtFit fit_pt(const FlowCurve& target, const PtFitParams& p, const MapParams& mp, std::uint64_t seed);
 
 }  // namespace compare

@@ -34,6 +34,8 @@ COLOURS = {"pt": "tab:blue", "stack": "tab:green", "md": "tab:red", "file": "tab
 
 
 def colour(label):
+    if label.startswith("pt fit"):
+        return "black"
     base = label.split()[0].split("-")[0]
     c = COLOURS.get(base, "tab:gray")
     if "-" in label.split()[0]:
@@ -60,6 +62,13 @@ for name, pts in curves.items():
     ax.errorbar(x, y, yerr=e, color=c, ls="-" if aging else "--", marker="o" if aging else "s", ms=4, capsize=2,
                 label=name + ("" if name.split()[0] == ref else " (mapped)"))
 ax.set_xscale("log")
+# the reference's stress range (mapped curves can run far beyond it)
+ry = [num(p["sigma_mean"]) + k * num(p["sigma_std"]) for name, pts in curves.items() if name.split()[0] == ref
+      for p in pts for k in (-1, 1)]
+ry = [v for v in ry if math.isfinite(v)]
+if ry:
+    lo, hi = min(ry), max(ry)
+    ax.set_ylim(lo - 0.3 * (hi - lo), hi + 0.3 * (hi - lo))
 ax.set_ylabel("sigma (" + ref + " units)")
 ax.set_title("flow curves in " + ref + "'s units (bars: sem; bands: +-dsigma)")
 ax.legend(fontsize=8)
@@ -69,6 +78,10 @@ for (name, aging), pts in res.items():
     y = [num(p["residual"]) for p in pts]
     axr.plot(x, y, color=colour(name), ls="-" if aging == "1" else "--", marker="o" if aging == "1" else "s", ms=4,
              label=name + (" aging" if aging == "1" else " noaging"))
+fit = rows("fit_residuals.csv")
+if fit:
+    axr.plot([num(p["rate"]) for p in fit], [num(p["residual"]) for p in fit], color="black", marker="D", ms=4,
+             label="pt fit aging")
 axr.axhspan(-2, 2, color="0.85", alpha=0.5)
 axr.axhline(0, color="k", lw=0.6)
 axr.set_yscale("symlog", linthresh=2)

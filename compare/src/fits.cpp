@@ -247,7 +247,7 @@ AffineMap fit_map(const std::vector<std::pair<const FlowCurve*, const FlowCurve*
     std::vector<double> xs(pts.size()), ws(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       double x = 0.0;
-      const double s = scale_of(pts[i], 1.0, l, &x);
+      const double s = scale_of(pts[i], 0.0, l, &x);  // B's sem alone: the scale a is not known yet
       const double w = 1.0 / (s * s), y = pairs[pts[i].pair].second->sigma[pts[i].j];
       xs[i] = x, ws[i] = w;
       sw += w, sx += w * x, sy += w * y, sxx += w * x * x, sxy += w * x * y;
@@ -269,14 +269,22 @@ AffineMap fit_map(const std::vector<std::pair<const FlowCurve*, const FlowCurve*
     return m;
   }
   const auto pts = inside(best_l);
+  // Effective variance sem_B^2 + (a_w sem_A)^2 with a_w held fixed within a fit (a free a in the
+  // weights would let a grow to hide the misfit behind A's sem): first a_w = 0, then the fitted |a|.
+  double a_w = 0.0;
   Residuals fun = [&](const std::vector<double>& p, std::vector<double>& r) {
     for (std::size_t i = 0; i < pts.size(); ++i) {
       double x = 0.0;
-      const double s = scale_of(pts[i], p[0], p[2], &x);
+      const double s = scale_of(pts[i], a_w, p[2], &x);
       r[i] = (pairs[pts[i].pair].second->sigma[pts[i].j] - p[0] * x - p[1]) / s;
     }
   };
-  const auto r = least_squares(fun, {best_a, best_b, best_l}, pts.size());
+  auto r = least_squares(fun, {best_a, best_b, best_l}, pts.size());
+  if (r.ok) {
+    a_w = std::abs(r.p[0]);
+    const auto r2 = least_squares(fun, r.p, pts.size());
+    if (r2.ok) r = r2;
+  }
   if (!r.ok) {
     m.why = "the least-squares fit failed";
     return m;
