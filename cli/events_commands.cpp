@@ -1,6 +1,7 @@
 // cli/events_commands.cpp -- `agingshear events --in RUN_OR_TRACE`: the catalogue of stress drops of
 // any tier's trace (events.csv, run.json, events.png), the trace streamed twice (noise floor, then
-// detection), so memory grows with the events, not the rows.
+// detection), so memory grows with the events, not the rows; then their statistics (sizes,
+// waiting times, Omori-Utsu: stats.json, ccdf.csv, waiting.csv, omori.csv, stats.png).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -16,7 +18,10 @@
 #include "events/catalogue.hpp"
 #include "events/config.hpp"
 #include "events/noise_floor.hpp"
+#include "events/omori.hpp"
+#include "events/size_stats.hpp"
 #include "events/trace_reader.hpp"
+#include "events/waiting.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,12 +52,130 @@ struct ViewBin {
   double hi = -std::numeric_limits<double>::infinity();
 };
 
+// The statistics of a catalogue and the tables of their figure.
+struct Statistics {
+  events::SizeStats sizes;
+  events::WaitingStats waiting;
+  std::vector<events::LogBin> waiting_hist;
+  bool omori = false;
+  events::OmoriWindow window;
+  events::OmoriFit fit;
+  std::vector<events::LogBin> omori_hist;  // over the time since the main shock
+  std::vector<events::CcdfPoint> ccdf;
+  std::size_t used = 0;                    // events in [stats_t_min, stats_t_max]
+};
+
+Statistics statistics(const std::vector<events::Event>& evs, const events::StatsSpec& spec, double t_last) {
+  Statistics st;
+  std::vector<double> sizes, times, all_times;
+  for (const auto& e : evs) {
+    all_times.push_back(e.t_start);
+    if (e.t_start < spec.t_min || e.t_start > spec.t_max) continue;
+    sizes.push_back(e.size);
+    times.push_back(e.t_start);
+  }
+  st.used = sizes.size();
+  st.ccdf = events::ccdf(sizes);
+  st.sizes = events::size_statistics(sizes, spec.sizes);
+  st.waiting = events::waiting_stats(times);
+  st.waiting_hist = events::log_histogram(events::intervals(times), spec.waiting_bins);
+  if (spec.omori) {
+    st.omori = true;
+    st.window = spec.omori_window(t_last);
+    st.fit = events::fit_omori(all_times, st.window);
+    std::vector<double> since;
+    for (double t : all_times)
+      if (t >= st.window.t_begin && t <= st.window.t_end) since.push_back(t - st.window.t_main);
+    const double T1 = st.window.t_begin - st.window.t_main, T2 = st.window.t_end - st.window.t_main;
+    double lo = T1;
+    if (!(lo > 0.0)) {  // from the first event (or 1e-4 of the window) when the window starts at the shock
+      lo = 1e-4 * T2;
+      for (double t : since)
+        if (t > 0.0) lo = std::min(lo, t);
+    }
+    if (T2 > lo) st.omori_hist = events::log_histogram(since, spec.omori_bins, lo, T2);
+  }
+  return st;
+}
+
+nlohmann::json stats_json(const Statistics& st, const events::StatsSpec& spec) {
+  const auto& s = st.sizes;
+  const auto& f = s.fit;
+  const double b_lo = s.tau_lo - 1.0, b_hi = s.tau_hi - 1.0;
+  nlohmann::json sizes = {
+      {"events", s.n},
+      {"xmin_method", spec.sizes.xmin_method},
+      {"xmin", f.xmin},
+      {"n_tail", f.n_tail},
+      {"tau", f.tau},
+      {"tau_err", f.tau_err},
+      {"ks_distance", f.ks},
+      {"b", s.b.b},
+      {"b_err", s.b.b_err},
+      {"mc", s.b.mc},
+      {"mag_bin", spec.sizes.mag_bin},
+      {"mc_maxc", s.mc_maxc},
+      {"bootstrap", {{"resamples", spec.sizes.bootstrap}, {"fitted", s.bootstrap_ok}, {"tau_lo", s.tau_lo},
+                     {"tau_hi", s.tau_hi}, {"b_lo", b_lo}, {"b_hi", b_hi}, {"xmin_lo", s.xmin_lo},
+                     {"xmin_hi", s.xmin_hi}}},
+      {"b_positive", {{"b", s.b_pos.b}, {"b_err", s.b_pos.b_err}, {"n", s.b_pos.n}, {"delta", s.b_pos.mc}}},
+      {"lr_vs_exponential", {{"R", s.lr.r}, {"z", s.lr.z}, {"p", s.lr.p}, {"lambda", s.lr.lambda}, {"n", s.lr.n},
+                             {"favours", !(s.lr.p == s.lr.p) ? "undecided"
+                                         : s.lr.p >= 0.1 ? "neither (p >= 0.1)"
+                                         : s.lr.r > 0.0  ? "power law" : "exponential"}}},
+      {"note", s.note}};
+  const auto& w = st.waiting;
+  nlohmann::json waiting = {{"intervals", w.n}, {"mean", w.mean}, {"std", w.std}, {"cv", w.cv}, {"cv_err", w.cv_err}};
+  nlohmann::json omori = {{"fitted", st.omori}};
+  if (st.omori) {
+    const auto& o = st.fit;
+    omori = {{"fitted", true}, {"t_main", st.window.t_main}, {"t_begin", st.window.t_begin}, {"t_end", st.window.t_end},
+             {"n", o.n}, {"K", o.K}, {"K_err", o.K_err}, {"c", o.c}, {"c_err", o.c_err}, {"p", o.p},
+             {"p_err", o.p_err}, {"log_likelihood", o.log_likelihood}, {"converged", o.converged},
+             {"iterations", o.iterations}, {"note", o.note}};
+  }
+  return {{"events_used", st.used}, {"t_min", spec.t_min}, {"t_max", spec.t_max},
+          {"sizes", sizes}, {"waiting", waiting}, {"omori", omori}};
+}
+
+void write_stats_tables(const RunContext& run, const Statistics& st) {
+  const auto& s = st.sizes;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  core::CsvWriter cc(run.file("ccdf.csv"), {"size", "ccdf", "fit_ccdf", "mean_field_ccdf"});
+  const double frac = s.n ? double(s.fit.n_tail) / double(s.n) : 0.0;
+  for (const auto& pt : st.ccdf) {
+    double fit = nan, mf = nan;
+    if (s.fit.ok() && pt.x >= s.fit.xmin) {
+      fit = frac * std::pow(pt.x / s.fit.xmin, 1.0 - s.fit.tau);
+      mf = frac * std::pow(pt.x / s.fit.xmin, -0.5);
+    }
+    cc.row({pt.x, pt.p, fit, mf});
+  }
+  cc.commit();
+  core::CsvWriter wv(run.file("waiting.csv"), {"dt_lo", "dt_hi", "dt", "count", "density", "poisson_density"});
+  for (const auto& b : st.waiting_hist) {
+    const double m = st.waiting.mean;
+    const double pois = m > 0.0 ? (std::exp(-b.lo / m) - std::exp(-b.hi / m)) / (b.hi - b.lo) : nan;
+    wv.row({b.lo, b.hi, b.centre, double(b.count), b.density, pois});
+  }
+  wv.commit();
+  if (!st.omori) return;
+  core::CsvWriter om(run.file("omori.csv"), {"t_lo", "t_hi", "t", "count", "rate", "rate_err", "fit_rate"});
+  for (const auto& b : st.omori_hist) {
+    const double w = b.hi - b.lo;
+    const double fit = st.fit.K == st.fit.K ? st.fit.K * events::omori_integral(st.fit.c, st.fit.p, b.lo, b.hi) / w : nan;
+    om.row({b.lo, b.hi, b.centre, double(b.count), b.rate, std::sqrt(double(b.count)) / w, fit});
+  }
+  om.commit();
+}
+
 void run_events(RunOptions opt, const std::string& in_arg) {
   const auto clock0 = std::chrono::steady_clock::now();
   // Everything is read and computed before the output folder is made: bad input writes nothing.
   const core::Config cfg0 = config_of(opt);
   const events::CatalogueSpec spec = events::spec_from_config(cfg0);
   const events::TraceColumns want = events::columns_from_config(cfg0);
+  const events::StatsSpec stats_spec = events::stats_spec_from_config(cfg0, opt.seed);
   const fs::path in = in_arg;
   const fs::path trace = events::trace_path(in, cfg0.get_string("events.trace_file"));
   if (opt.out.empty()) opt.out = default_out(in);
@@ -103,6 +226,9 @@ void run_events(RunOptions opt, const std::string& in_arg) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
   const auto& evs = det.events();
+  const auto clock1 = std::chrono::steady_clock::now();
+  const Statistics st = statistics(evs, stats_spec, t_last);
+  const double stats_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock1).count();
 
   RunContext run("events", events::default_toml(), opt);
   core::CsvWriter csv(run.file("events.csv"),
@@ -142,12 +268,28 @@ void run_events(RunOptions opt, const std::string& in_arg) {
   info.result("largest_drop", largest);
   info.result("mean_drop", evs.empty() ? 0.0 : total / double(evs.size()));
   info.result("catalogue_seconds", seconds);
+  nlohmann::json sj = stats_json(st, stats_spec);
+  sj["stats_seconds"] = stats_seconds;
+  info.result("stats", sj);
+  info.result("stats_seconds", stats_seconds);
+  core::write_file_atomic(run.file("stats.json"), sj.dump(2) + "\n");
+  write_stats_tables(run, st);
   run.plot("events.py", {run.file("events.csv").string(), run.file("trace_view.csv").string(),
                          run.file("events.png").string(), cols.sigma, core::format_double(params.threshold),
                          core::format_double(floor.floor)});
+  run.plot("event_stats.py", {run.file("ccdf.csv").string(), run.file("waiting.csv").string(),
+                              st.omori ? run.file("omori.csv").string() : std::string("-"),
+                              run.file("stats.json").string(), run.file("stats.png").string()});
+  std::string summary;
+  if (st.sizes.fit.ok())
+    summary = ", tau " + core::format_short(st.sizes.fit.tau, 3) + " +- " + core::format_short(st.sizes.fit.tau_err, 2) +
+              " (b " + core::format_short(st.sizes.b.b, 3) + ")";
+  if (st.waiting.cv == st.waiting.cv) summary += ", CV " + core::format_short(st.waiting.cv, 3);
+  if (st.omori && st.fit.p == st.fit.p)
+    summary += ", Omori p " + core::format_short(st.fit.p, 3) + " +- " + core::format_short(st.fit.p_err, 2);
   run.finish("events: " + std::to_string(rows) + " rows of " + trace.string() + ", noise floor " +
              core::format_short(floor.floor, 3) + ", threshold " + core::format_short(params.threshold, 3) + ": " +
-             std::to_string(evs.size()) + " events, largest drop " + core::format_short(largest, 4) + " (" +
+             std::to_string(evs.size()) + " events, largest drop " + core::format_short(largest, 4) + summary + " (" +
              core::format_short(seconds, 3) + " s) -> " + run.out.string());
 }
 
@@ -155,7 +297,8 @@ void run_events(RunOptions opt, const std::string& in_arg) {
 
 void register_events(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "events", "The catalogue of stress drops of a trace ([events]): events.csv, trace_view.csv, events.png "
+      "events", "The catalogue of stress drops of a trace and its statistics ([events]): events.csv, trace_view.csv, "
+                "stats.json, ccdf.csv, waiting.csv, omori.csv, events.png, stats.png "
                 "(default --out: RUN/events, or TRACE's folder/<stem>_events)");
   auto opt = add_run_options(cmd, "");
   auto in = std::make_shared<std::string>();

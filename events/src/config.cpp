@@ -1,7 +1,9 @@
 // events/src/config.cpp -- the `[events]` section.
 #include "events/config.hpp"
 
+#include <cmath>
 #include <limits>
+#include <string>
 
 #include "core/validate.hpp"
 
@@ -21,6 +23,23 @@ time_column = "t"          # the time column
 sigma_column = "auto"      # auto = sigma, else sigma_xy; or a column name
 activity_column = "auto"   # peak per event: auto = kinetic (md), else max_rate (stack stop), else none; none; or a name
 step_column = "auto"       # auto = step if the file has it, else none; none; or a name
+# Statistics (stats.json, ccdf.csv, waiting.csv, omori.csv, stats.png). Sizes S = drop * system_size,
+# magnitudes m = log10 S, P(S >= x) ~ x^(1 - tau) above the threshold xmin, b = tau - 1.
+stats_t_min = -inf         # the statistics take the events with stats_t_min <= t_start <= stats_t_max
+stats_t_max = inf
+xmin_method = "ks"         # completeness threshold: ks (the xmin whose power-law fit has the smallest KS distance, Clauset et al. 2009), maxc (maximum curvature: the modal bin of m), fixed (= xmin)
+xmin = 0.0                 # the threshold for xmin_method = "fixed", in size units, > 0 there
+min_tail = 10              # the fewest events a threshold may leave above it, >= 2
+mag_bin = 0.0              # bin width of binned magnitudes (Aki-Utsu's dm/2 correction; maxc's bin); 0 = unbinned (maxc then uses 0.1), >= 0
+maxc_offset = 0.0          # added to the maximum-curvature m_c (seismology often adds 0.2)
+bootstrap = 200            # bootstrap resamples of the sizes, the threshold re-chosen in each; 0 = none
+bpos_delta = 0.0           # b-positive: the smallest successive magnitude difference taken (at least mag_bin; 0 = every positive one)
+omori = false              # fit the Omori-Utsu rate K / (c + t)^p to the event times after omori_start
+omori_start = 0.0          # the time of the main shock or stop: t = 0 of the law
+omori_skip = 0.0           # the fit window begins at omori_start + omori_skip (leave out a relaxation), >= 0
+omori_end = -1.0           # the fit window's end; < 0 = the trace's last time
+omori_bins = 20            # log-spaced bins of the rate in omori.csv (the figure), in [2, 1000]
+waiting_bins = 30          # log-spaced bins of the waiting-time density in waiting.csv, in [2, 1000]
 )";
 }
 
@@ -44,6 +63,53 @@ TraceColumns columns_from_config(const core::Config& cfg) {
   c.activity = cfg.get_string("events.activity_column");
   c.step = cfg.get_string("events.step_column");
   return c;
+}
+
+void StatsSpec::validate() const {
+  sizes.validate();
+  core::require(!std::isnan(t_min) && !std::isnan(t_max) && t_min <= t_max, "events.stats_t_min", t_min,
+                "must be <= events.stats_t_max");
+  core::require(std::isfinite(omori_start), "events.omori_start", omori_start, "must be finite");
+  core::require(omori_skip >= 0.0 && std::isfinite(omori_skip), "events.omori_skip", omori_skip, "must be >= 0");
+  core::require(std::isfinite(omori_end), "events.omori_end", omori_end, "must be finite (< 0: the trace's end)");
+  core::require(omori_end < 0.0 || omori_end > omori_start + omori_skip, "events.omori_end", omori_end,
+                "must be after omori_start + omori_skip (or < 0: the trace's end)");
+  core::require(omori_bins >= 2 && omori_bins <= 1000, "events.omori_bins", double(omori_bins), "must be in [2, 1000]");
+  core::require(waiting_bins >= 2 && waiting_bins <= 1000, "events.waiting_bins", double(waiting_bins),
+                "must be in [2, 1000]");
+}
+
+OmoriWindow StatsSpec::omori_window(double t_last) const {
+  OmoriWindow w{omori_start, omori_start + omori_skip, omori_end < 0.0 ? t_last : omori_end};
+  w.validate();
+  return w;
+}
+
+StatsSpec stats_spec_from_config(const core::Config& cfg, std::uint64_t seed) {
+  StatsSpec s;
+  auto count = [&](const char* key, std::int64_t lo, std::int64_t hi) {
+    const auto v = cfg.get_int(key);
+    core::require(v >= lo && v <= hi, key, double(v), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return std::size_t(v);
+  };
+  s.t_min = cfg.get_double("events.stats_t_min");
+  s.t_max = cfg.get_double("events.stats_t_max");
+  s.sizes.xmin_method = cfg.get_string("events.xmin_method");
+  s.sizes.xmin = cfg.get_double("events.xmin");
+  s.sizes.min_tail = count("events.min_tail", 2, 1000000);
+  s.sizes.mag_bin = cfg.get_double("events.mag_bin");
+  s.sizes.maxc_offset = cfg.get_double("events.maxc_offset");
+  s.sizes.bootstrap = count("events.bootstrap", 0, 100000);
+  s.sizes.bpos_delta = cfg.get_double("events.bpos_delta");
+  s.sizes.seed = seed;
+  s.omori = cfg.get_bool("events.omori");
+  s.omori_start = cfg.get_double("events.omori_start");
+  s.omori_skip = cfg.get_double("events.omori_skip");
+  s.omori_end = cfg.get_double("events.omori_end");
+  s.omori_bins = count("events.omori_bins", 2, 1000);
+  s.waiting_bins = count("events.waiting_bins", 2, 1000);
+  s.validate();
+  return s;
 }
 
 }  // namespace events
