@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 
@@ -19,6 +20,7 @@
 #include "events/config.hpp"
 #include "events/noise_floor.hpp"
 #include "events/omori.hpp"
+#include "events/ratestate.hpp"
 #include "events/size_stats.hpp"
 #include "events/trace_reader.hpp"
 #include "events/waiting.hpp"
@@ -169,6 +171,42 @@ void write_stats_tables(const RunContext& run, const Statistics& st) {
   om.commit();
 }
 
+// A rate-step run's schedule (run.json beside the trace: results.schedule with rate, begin_step,
+// end_step per segment), for the rate-and-state fit; the protocol's own a - b when it has one.
+struct RateSchedule {
+  std::vector<double> rate, begin_step, end_step;
+  nlohmann::json protocol;  // the run's a_minus_b and a_minus_b_sem, when there
+};
+
+RateSchedule read_schedule(const fs::path& in, const fs::path& trace) {
+  std::error_code ec;
+  const fs::path rj = (fs::is_directory(in, ec) ? in : trace.parent_path()) / "run.json";
+  std::ifstream f(rj);
+  if (!f) throw core::Error("events.ratestate = true: no " + rj.string() + " (a rate-step run folder, md ratestep)");
+  nlohmann::json j;
+  try {
+    f >> j;
+  } catch (const std::exception&) {
+    throw core::Error("events.ratestate = true: " + rj.string() + " is not JSON");
+  }
+  const auto* sch = j.contains("results") && j["results"].contains("schedule") ? &j["results"]["schedule"] : nullptr;
+  if (!sch || !sch->is_array() || sch->size() < 2)
+    throw core::Error("events.ratestate = true: " + rj.string() + " has no results.schedule of 2 or more segments");
+  RateSchedule r;
+  for (const auto& seg : *sch) {
+    if (!seg.contains("rate") || !seg.contains("begin_step") || !seg.contains("end_step") || !seg["rate"].is_number())
+      throw core::Error("events.ratestate = true: a segment of " + rj.string() + " lacks rate, begin_step or end_step");
+    r.rate.push_back(seg["rate"].get<double>());
+    r.begin_step.push_back(seg["begin_step"].get<double>());
+    r.end_step.push_back(seg["end_step"].get<double>());
+    if (!(r.rate.back() > 0.0))
+      throw core::Error("events.ratestate = true: a segment of " + rj.string() + " has rate <= 0 (the law needs v > 0)");
+  }
+  for (const char* k : {"a_minus_b", "a_minus_b_sem"})
+    if (j["results"].contains(k)) r.protocol[k] = j["results"][k];
+  return r;
+}
+
 void run_events(RunOptions opt, const std::string& in_arg) {
   const auto clock0 = std::chrono::steady_clock::now();
   // Everything is read and computed before the output folder is made: bad input writes nothing.
@@ -180,18 +218,23 @@ void run_events(RunOptions opt, const std::string& in_arg) {
   const fs::path trace = events::trace_path(in, cfg0.get_string("events.trace_file"));
   if (opt.out.empty()) opt.out = default_out(in);
 
+  RateSchedule schedule;
+  if (stats_spec.ratestate) schedule = read_schedule(in, trace);
+
   // Pass 1: the noise floor.
   events::NoiseFloorMeter meter;
   std::uint64_t rows = 0;
   events::ResolvedColumns cols;
   double t_first = 0.0, t_last = 0.0;
+  std::int64_t step_first = -1, step_last = -1;
   {
     events::TraceStream ts(trace, want);
     cols = ts.columns();
     events::Sample s;
     while (ts.next(s)) {
-      if (rows == 0) t_first = s.t;
+      if (rows == 0) t_first = s.t, step_first = s.step;
       t_last = s.t;
+      step_last = s.step;
       meter.add(s.sigma);
       ++rows;
     }
@@ -201,6 +244,23 @@ void run_events(RunOptions opt, const std::string& in_arg) {
                       std::to_string(kMinRows) + ")");
   const events::NoiseFloor floor = meter.result();
   const events::DetectorParams params = events::detector_params(spec, floor);
+
+  // The rate-step segments in the trace's time: t = t_first + (step - step_first) dt.
+  std::vector<events::RateSegment> segments;
+  double v0 = 0.0;
+  if (stats_spec.ratestate) {
+    if (cols.step.empty() || cols.step == "none" || !(step_last > step_first))
+      throw core::Error("events.ratestate = true: " + trace.string() + " needs a step column to place the schedule");
+    const double dt = (t_last - t_first) / double(step_last - step_first);
+    auto time_of = [&](double step) { return t_first + (step - double(step_first)) * dt; };
+    v0 = schedule.rate[0];
+    for (std::size_t k = 1; k < schedule.rate.size(); ++k)
+      segments.push_back({time_of(schedule.begin_step[k]), time_of(schedule.end_step[k]), schedule.rate[k]});
+  }
+  std::vector<double> rs_t, rs_sigma;
+  double warm_sum = 0.0;
+  std::size_t warm_n = 0;
+  const std::uint64_t rs_stride = std::max<std::uint64_t>(1, rows / stats_spec.rs_points);
 
   // Pass 2: the events, and the figure's view of the trace.
   events::EventDetector det(params);
@@ -213,6 +273,11 @@ void run_events(RunOptions opt, const std::string& in_arg) {
     while (ts.next(s)) {
       if (r >= rows) break;
       det.add(s);
+      if (!segments.empty()) {
+        const double t0 = segments.front().t_begin;
+        if (s.t >= t0 && r % rs_stride == 0) rs_t.push_back(s.t), rs_sigma.push_back(s.sigma);
+        if (s.t < t0 && s.t >= t_first + 0.8 * (t0 - t_first)) warm_sum += s.sigma, ++warm_n;  // the warm-up's end
+      }
       auto& b = view[r * nbins / rows];
       if (s.sigma < b.lo) {
         if (!std::isfinite(b.lo)) b.t = s.t;
@@ -228,6 +293,14 @@ void run_events(RunOptions opt, const std::string& in_arg) {
   const auto& evs = det.events();
   const auto clock1 = std::chrono::steady_clock::now();
   const Statistics st = statistics(evs, stats_spec, t_last);
+  events::RateStateFit rs;
+  std::vector<double> rs_model;
+  if (!segments.empty()) {
+    events::RateStateParams guess = stats_spec.rs_guess;
+    guess.sigma0 = warm_n ? warm_sum / double(warm_n) : (rs_sigma.empty() ? 0.0 : rs_sigma.front());
+    rs = events::fit_rate_state(segments, rs_t, rs_sigma, guess, v0);
+    rs_model = events::rate_state_response(segments, rs.p, v0, rs_t);
+  }
   const double stats_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock1).count();
 
   RunContext run("events", events::default_toml(), opt);
@@ -270,10 +343,28 @@ void run_events(RunOptions opt, const std::string& in_arg) {
   info.result("catalogue_seconds", seconds);
   nlohmann::json sj = stats_json(st, stats_spec);
   sj["stats_seconds"] = stats_seconds;
+  if (!segments.empty()) {
+    sj["ratestate"] = {{"a", rs.p.a}, {"a_err", rs.err.a}, {"b", rs.p.b}, {"b_err", rs.err.b}, {"dc", rs.p.dc},
+                       {"dc_err", rs.err.dc}, {"k", rs.p.k}, {"k_err", rs.err.k}, {"sigma0", rs.p.sigma0},
+                       {"sigma0_err", rs.err.sigma0}, {"a_minus_b", rs.a_minus_b}, {"a_minus_b_err", rs.a_minus_b_err},
+                       {"v0", v0}, {"rms", rs.rms}, {"samples", rs.n}, {"converged", rs.converged},
+                       {"iterations", rs.iterations}, {"note", rs.note}, {"protocol", schedule.protocol}};
+  }
   info.result("stats", sj);
   info.result("stats_seconds", stats_seconds);
   core::write_file_atomic(run.file("stats.json"), sj.dump(2) + "\n");
   write_stats_tables(run, st);
+  if (!segments.empty()) {
+    core::CsvWriter rc(run.file("ratestate.csv"), {"t", "sigma", "fit", "rate"});
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < rs_t.size(); ++i) {
+      while (k + 1 < segments.size() && rs_t[i] >= segments[k].t_end) ++k;
+      rc.row({rs_t[i], rs_sigma[i], rs_model[i], segments[k].rate});
+    }
+    rc.commit();
+    run.plot("ratestate.py", {run.file("ratestate.csv").string(), run.file("stats.json").string(),
+                              run.file("ratestate.png").string()});
+  }
   run.plot("events.py", {run.file("events.csv").string(), run.file("trace_view.csv").string(),
                          run.file("events.png").string(), cols.sigma, core::format_double(params.threshold),
                          core::format_double(floor.floor)});
@@ -287,6 +378,8 @@ void run_events(RunOptions opt, const std::string& in_arg) {
   if (st.waiting.cv == st.waiting.cv) summary += ", CV " + core::format_short(st.waiting.cv, 3);
   if (st.omori && st.fit.p == st.fit.p)
     summary += ", Omori p " + core::format_short(st.fit.p, 3) + " +- " + core::format_short(st.fit.p_err, 2);
+  if (!segments.empty())
+    summary += ", rate-state a - b " + core::format_short(rs.a_minus_b, 3) + " +- " + core::format_short(rs.a_minus_b_err, 2);
   run.finish("events: " + std::to_string(rows) + " rows of " + trace.string() + ", noise floor " +
              core::format_short(floor.floor, 3) + ", threshold " + core::format_short(params.threshold, 3) + ": " +
              std::to_string(evs.size()) + " events, largest drop " + core::format_short(largest, 4) + summary + " (" +

@@ -7,6 +7,7 @@
 #include "core/config.hpp"
 #include "events/catalogue.hpp"
 #include "events/omori.hpp"
+#include "events/ratestate.hpp"
 #include "events/size_stats.hpp"
 #include "events/trace_reader.hpp"
 
@@ -32,6 +33,9 @@ struct StatsSpec {
   double omori_end = -1.0;    //!< < 0: the trace's last time
   std::size_t omori_bins = 20;
   std::size_t waiting_bins = 30;
+  bool ratestate = false;          //!< fit the Dieterich-Ruina law to a rate-step run
+  RateStateParams rs_guess;        //!< its starting values (sigma0: the trace's)
+  std::size_t rs_points = 2000;    //!< samples the fit takes (the trace thinned)
   //! Throws core::Error naming the key unless every field is in range.
   void validate() const;
   //! The Omori window over a trace that ends at t_last.

@@ -40,6 +40,15 @@ omori_skip = 0.0           # the fit window begins at omori_start + omori_skip (
 omori_end = -1.0           # the fit window's end; < 0 = the trace's last time
 omori_bins = 20            # log-spaced bins of the rate in omori.csv (the figure), in [2, 1000]
 waiting_bins = 30          # log-spaced bins of the waiting-time density in waiting.csv, in [2, 1000]
+# Rate and state (a rate-step run: run.json beside the trace with results.schedule, segments of rate,
+# begin_step, end_step, as md ratestep writes): the Dieterich-Ruina aging law with a spring fitted
+# to the trace from the end of the first (warm-up) segment, steady there at its rate.
+ratestate = false          # fit it (ratestate.csv, ratestate.png, stats.json "ratestate")
+rs_a = 0.02                # the fit's starting a, > 0
+rs_b = 0.01                # starting b
+rs_dc = 0.1                # starting D_c, in strain, > 0
+rs_k = 10.0                # starting spring modulus k (stress per strain), > 0
+rs_points = 2000           # the trace is thinned to about this many samples for the fit, in [10, 1e6]
 )";
 }
 
@@ -77,6 +86,10 @@ void StatsSpec::validate() const {
   core::require(omori_bins >= 2 && omori_bins <= 1000, "events.omori_bins", double(omori_bins), "must be in [2, 1000]");
   core::require(waiting_bins >= 2 && waiting_bins <= 1000, "events.waiting_bins", double(waiting_bins),
                 "must be in [2, 1000]");
+  core::require(rs_guess.a > 0.0 && std::isfinite(rs_guess.a), "events.rs_a", rs_guess.a, "must be > 0");
+  core::require(std::isfinite(rs_guess.b), "events.rs_b", rs_guess.b, "must be finite");
+  core::require(rs_guess.dc > 0.0 && std::isfinite(rs_guess.dc), "events.rs_dc", rs_guess.dc, "must be > 0");
+  core::require(rs_guess.k > 0.0 && std::isfinite(rs_guess.k), "events.rs_k", rs_guess.k, "must be > 0");
 }
 
 OmoriWindow StatsSpec::omori_window(double t_last) const {
@@ -108,6 +121,12 @@ StatsSpec stats_spec_from_config(const core::Config& cfg, std::uint64_t seed) {
   s.omori_end = cfg.get_double("events.omori_end");
   s.omori_bins = count("events.omori_bins", 2, 1000);
   s.waiting_bins = count("events.waiting_bins", 2, 1000);
+  s.ratestate = cfg.get_bool("events.ratestate");
+  s.rs_guess.a = cfg.get_double("events.rs_a");
+  s.rs_guess.b = cfg.get_double("events.rs_b");
+  s.rs_guess.dc = cfg.get_double("events.rs_dc");
+  s.rs_guess.k = cfg.get_double("events.rs_k");
+  s.rs_points = count("events.rs_points", 10, 1000000);
   s.validate();
   return s;
 }

@@ -16,6 +16,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kHuge = 1e300;
+constexpr double kPMax = 20.0;  // p is searched in (-10, 20)
 
 struct Data {
   const std::vector<double>* t;  // times since t_main inside [T1, T2]
@@ -38,7 +39,7 @@ double profile_nll(const gsl_vector* x, void* params) {
   const double p = gsl_vector_get(x, d.c_fixed ? 0 : 1);
   const double below = std::max(0.0, d.lc_min - lc);  // beyond the bound: flat plus a small slope back
   const double c = std::exp(std::max(lc, d.lc_min));
-  if (!(c > 0.0) || !std::isfinite(c) || !(p > -10.0 && p < 20.0)) return kHuge;
+  if (!(c > 0.0) || !std::isfinite(c) || !(p > -10.0 && p < kPMax)) return kHuge;
   const double I = omori_integral(c, p, d.T1, d.T2);
   if (!(I > 0.0) || !std::isfinite(I)) return kHuge;
   const double n = double(d.t->size());
@@ -150,6 +151,9 @@ OmoriFit fit_omori(const std::vector<double>& times, const OmoriWindow& w) {
   f.K = double(f.n) / omori_integral(f.c, f.p, d.T1, d.T2);
   f.log_likelihood = omori_log_likelihood(t, d.T1, d.T2, f.K, f.c, f.p);
   if (!f.converged) f.note = "the simplex did not converge";
+  if (f.p > kPMax - 0.1)
+    f.note = "p at its bound (20) with c large: the rate decays faster than any power law in the window "
+             "(exponential-like, K / (c + t)^p -> exp(-p t / c)); no Omori sequence";
   if (at_bound) {
     f.note = "c at its lower bound (c << the window's start, not resolved): errors of K and p with c held";
     f.c_err = kNaN;
