@@ -152,8 +152,8 @@ OmoriFit fit_omori(const std::vector<double>& times, const OmoriWindow& w) {
   f.log_likelihood = omori_log_likelihood(t, d.T1, d.T2, f.K, f.c, f.p);
   if (!f.converged) f.note = "the simplex did not converge";
   if (f.p > kPMax - 0.1)
-    f.note = "p at its bound (20) with c large: the rate decays faster than any power law in the window "
-             "(exponential-like, K / (c + t)^p -> exp(-p t / c)); no Omori sequence";
+    f.note = "p at its bound (20), c beyond the window: the rate is flat or decays exponentially over the window "
+             "(K / (c + t)^p -> K c^-p exp(-p t / c)); no Omori sequence";
   if (at_bound) {
     f.note = "c at its lower bound (c << the window's start, not resolved): errors of K and p with c held";
     f.c_err = kNaN;

@@ -17,6 +17,14 @@ check "run.json has the rows read" test "$(json "$tmp/ev/run.json" rows)" -eq 40
 check "run.json has the threshold (min_drop over a noiseless floor)" test "$(json "$tmp/ev/run.json" threshold)" = 0.1
 check "--no-plot: no events.png" test ! -e "$tmp/ev/events.png"
 check "a trace file by name, default --out beside it" bash -c "'$bin' events --quiet --no-plot --in '$tmp/pt/trace_0_noaging.csv' --set events.min_drop=0.1 && test -s '$tmp/pt/trace_0_noaging_events/events.csv'"
+stat() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$@"; }
+check "stats.json has the size fit's fields" test "$(stat "$tmp/ev/stats.json" "sorted(d['sizes'])[:3]")" = "['b', 'b_err', 'b_positive']"
+check "stats.json has the waiting-time CV (periodic slips: CV < 0.5)" python3 -c "import json,sys; sys.exit(not json.load(open('$tmp/ev/stats.json'))['waiting']['cv'] < 0.5)"
+check "run.json carries the statistics" test "$(json "$tmp/ev/run.json" stats | head -c 1)" = "{"
+check "the statistics' tables are written" test -s "$tmp/ev/ccdf.csv" -a -s "$tmp/ev/waiting.csv" -a ! -e "$tmp/ev/omori.csv"
+"$bin" events --quiet --no-plot --in "$tmp/pt" --out "$tmp/evo" --set events.min_drop=0.1 --set events.omori=true \
+  --set events.omori_start=100 2>/dev/null
+check "events.omori writes omori.csv and the fit's block" bash -c "test -s '$tmp/evo/omori.csv' && python3 -c \"import json; d=json.load(open('$tmp/evo/stats.json'))['omori']; assert d['fitted'] and d['t_main'] == 100\""
 "$bin" events defaults >"$tmp/defaults.toml" 2>&1
 check "events defaults prints the [events] keys" grep -q '^k = 5.0' "$tmp/defaults.toml"
 
@@ -37,5 +45,10 @@ check "the short-trace message says too few" grep -q "too few" "$tmp/bad.err"
 bad "a bad key value" --in "$tmp/pt" --set events.k=-1
 check "the bad value message names events.k" grep -q "events.k = -1" "$tmp/bad.err"
 bad "an unknown key" --in "$tmp/pt" --set events.kk=3
+bad "an unknown threshold method" --in "$tmp/pt" --set events.xmin_method=median
+check "the method message names events.xmin_method" grep -q "events.xmin_method" "$tmp/bad.err"
+bad "an Omori window ending before it begins" --in "$tmp/pt" --set events.omori=true --set events.omori_start=10 --set events.omori_end=5
+bad "rate and state without a schedule" --in "$tmp/pt" --set events.min_drop=0.1 --set events.ratestate=true
+check "the rate-and-state message says what is missing" grep -q "schedule" "$tmp/bad.err"
 bad "no --in" 
 finish
