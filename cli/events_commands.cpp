@@ -253,11 +253,21 @@ void run_events(RunOptions opt, const std::string& in_arg) {
       throw core::Error("events.ratestate = true: " + trace.string() + " needs a step column to place the schedule");
     const double dt = (t_last - t_first) / double(step_last - step_first);
     auto time_of = [&](double step) { return t_first + (step - double(step_first)) * dt; };
-    v0 = schedule.rate[0];
-    for (std::size_t k = 1; k < schedule.rate.size(); ++k)
+    const std::size_t first = stats_spec.rs_first_segment;
+    if (first >= schedule.rate.size())
+      throw core::Error("events.rs_first_segment = " + std::to_string(first) + " is out of range: the schedule has " +
+                        std::to_string(schedule.rate.size()) + " segments");
+    v0 = schedule.rate[first - 1];
+    for (std::size_t k = first; k < schedule.rate.size(); ++k)
       segments.push_back({time_of(schedule.begin_step[k]), time_of(schedule.end_step[k]), schedule.rate[k]});
   }
   std::vector<double> rs_t, rs_sigma;
+  double warm_len = 0.0;  // the length of the segment before the fitted ones
+  if (!segments.empty()) {
+    const double dt = (t_last - t_first) / double(step_last - step_first);
+    const std::size_t k = stats_spec.rs_first_segment - 1;
+    warm_len = (schedule.end_step[k] - schedule.begin_step[k]) * dt;
+  }
   double warm_sum = 0.0;
   std::size_t warm_n = 0;
   const std::uint64_t rs_stride = std::max<std::uint64_t>(1, rows / stats_spec.rs_points);
@@ -276,7 +286,7 @@ void run_events(RunOptions opt, const std::string& in_arg) {
       if (!segments.empty()) {
         const double t0 = segments.front().t_begin;
         if (s.t >= t0 && r % rs_stride == 0) rs_t.push_back(s.t), rs_sigma.push_back(s.sigma);
-        if (s.t < t0 && s.t >= t_first + 0.8 * (t0 - t_first)) warm_sum += s.sigma, ++warm_n;  // the warm-up's end
+        if (s.t < t0 && s.t >= t0 - 0.2 * warm_len) warm_sum += s.sigma, ++warm_n;  // the steady segment's last fifth
       }
       auto& b = view[r * nbins / rows];
       if (s.sigma < b.lo) {
@@ -347,7 +357,8 @@ void run_events(RunOptions opt, const std::string& in_arg) {
     sj["ratestate"] = {{"a", rs.p.a}, {"a_err", rs.err.a}, {"b", rs.p.b}, {"b_err", rs.err.b}, {"dc", rs.p.dc},
                        {"dc_err", rs.err.dc}, {"k", rs.p.k}, {"k_err", rs.err.k}, {"sigma0", rs.p.sigma0},
                        {"sigma0_err", rs.err.sigma0}, {"a_minus_b", rs.a_minus_b}, {"a_minus_b_err", rs.a_minus_b_err},
-                       {"v0", v0}, {"rms", rs.rms}, {"samples", rs.n}, {"converged", rs.converged},
+                       {"v0", v0}, {"t_begin", segments.front().t_begin}, {"rms", rs.rms},
+                       {"residual_lag1_correlation", rs.rho}, {"error_inflation", rs.err_inflation}, {"samples", rs.n}, {"converged", rs.converged},
                        {"iterations", rs.iterations}, {"note", rs.note}, {"protocol", schedule.protocol}};
   }
   info.result("stats", sj);

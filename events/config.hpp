@@ -36,6 +36,7 @@ struct StatsSpec {
   bool ratestate = false;          //!< fit the Dieterich-Ruina law to a rate-step run
   RateStateParams rs_guess;        //!< its starting values (sigma0: the trace's)
   std::size_t rs_points = 2000;    //!< samples the fit takes (the trace thinned)
+  std::size_t rs_first_segment = 1;  //!< first schedule segment fitted; the one before is steady
   //! Throws core::Error naming the key unless every field is in range.
   void validate() const;
   //! The Omori window over a trace that ends at t_last.

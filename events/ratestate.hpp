@@ -11,7 +11,9 @@
 // d sigma / d ln(gdot) of the steady flow curve (velocity weakening when < 0).
 // The fit: GSL multifit_nlinear (trust region, Levenberg-Marquardt, finite-difference Jacobian) in
 // (ln a, b, ln D_c, ln k, sigma0); errors from the covariance s^2 (J^T J)^-1, s^2 = chi^2 / (n - 5),
-// carried to a, D_c, k by the delta method.
+// times (1 + rho) / (1 - rho) when the residuals are positively correlated (rho their lag-1
+// autocorrelation: an AR(1) count of the independent samples), carried to a, D_c, k by the delta
+// method.
 #pragma once
 
 #include <cstddef>
@@ -44,6 +46,8 @@ struct RateStateFit {
   double a_minus_b = std::numeric_limits<double>::quiet_NaN();
   double a_minus_b_err = std::numeric_limits<double>::quiet_NaN();  //!< with the a-b covariance
   double rms = std::numeric_limits<double>::quiet_NaN();            //!< of the residuals
+  double rho = 0.0;            //!< lag-1 autocorrelation of the residuals
+  double err_inflation = 1.0;  //!< the errors' factor sqrt((1 + rho) / (1 - rho)) (>= 1; 1 for white residuals)
   std::size_t n = 0;
   int iterations = 0;
   bool converged = false;
@@ -51,7 +55,7 @@ struct RateStateFit {
 };
 
 //! sigma(t) of the law at the (ascending) times t >= segments[0].t_begin, from steady state at
-//! v0 (GSL's adaptive Runge-Kutta-Cash-Karp, restarted at each rate change).
+//! v0 at segments[0].t_begin (GSL's msbdf with the analytic Jacobian, restarted at each rate change).
 std::vector<double> rate_state_response(const std::vector<RateSegment>& segments, const RateStateParams& p, double v0,
                                         const std::vector<double>& t);
 

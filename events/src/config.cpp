@@ -49,6 +49,7 @@ rs_b = 0.01                # starting b
 rs_dc = 0.1                # starting D_c, in strain, > 0
 rs_k = 10.0                # starting spring modulus k (stress per strain), > 0
 rs_points = 2000           # the trace is thinned to about this many samples for the fit, in [10, 1e6]
+rs_first_segment = 1       # the first schedule segment fitted (0-based); the one before it is taken as steady at its rate, >= 1
 )";
 }
 
@@ -127,6 +128,7 @@ StatsSpec stats_spec_from_config(const core::Config& cfg, std::uint64_t seed) {
   s.rs_guess.dc = cfg.get_double("events.rs_dc");
   s.rs_guess.k = cfg.get_double("events.rs_k");
   s.rs_points = count("events.rs_points", 10, 1000000);
+  s.rs_first_segment = count("events.rs_first_segment", 1, 1000000);
   s.validate();
   return s;
 }

@@ -144,7 +144,13 @@ RateStateFit fit_rate_state(const std::vector<RateSegment>& seg, const std::vect
   gsl_blas_ddot(f, f, &chi2);
   fit.rms = std::sqrt(chi2 / double(fit.n));
   gsl_matrix* C = gsl_matrix_alloc(np, np);
-  const double s2 = chi2 / double(fit.n - np);
+  // Correlated residuals (an MD trace's fluctuations) carry fewer independent samples than n: with
+  // their lag-1 autocorrelation rho (AR(1)), the variance is inflated by (1 + rho) / (1 - rho).
+  double lag = 0.0;
+  for (std::size_t i = 1; i < fit.n; ++i) lag += gsl_vector_get(f, i) * gsl_vector_get(f, i - 1);
+  fit.rho = chi2 > 0.0 ? std::clamp(lag / chi2, -0.99, 0.99) : 0.0;
+  fit.err_inflation = std::sqrt(std::max(1.0, (1.0 + fit.rho) / (1.0 - fit.rho)));
+  const double s2 = chi2 / double(fit.n - np) * fit.err_inflation * fit.err_inflation;
   if (gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, C) == GSL_SUCCESS) {
     auto c = [&](std::size_t i, std::size_t j) { return s2 * gsl_matrix_get(C, i, j); };
     fit.err = {fit.p.a * std::sqrt(c(0, 0)), std::sqrt(c(1, 1)), fit.p.dc * std::sqrt(c(2, 2)),
