@@ -64,6 +64,10 @@ struct Statistics {
   events::OmoriFit fit;
   std::vector<events::LogBin> omori_hist;  // over the time since the main shock
   std::vector<events::CcdfPoint> ccdf;
+  bool has_control = false;
+  std::string control_trace;
+  std::size_t control_n = 0;                  // control events in the Omori window
+  std::vector<std::size_t> control_counts;    // per omori_hist bin
   std::size_t used = 0;                    // events in [stats_t_min, stats_t_max]
 };
 
@@ -98,6 +102,45 @@ Statistics statistics(const std::vector<events::Event>& evs, const events::Stats
     if (T2 > lo) st.omori_hist = events::log_histogram(since, spec.omori_bins, lo, T2);
   }
   return st;
+}
+
+// The control's trace: a file is itself; a folder's stop_trace_frozen.csv (stack stop), else its trace.
+fs::path control_path(const std::string& arg) {
+  std::error_code ec;
+  const fs::path p = arg;
+  if (fs::is_directory(p, ec) && fs::exists(p / "stop_trace_frozen.csv", ec)) return p / "stop_trace_frozen.csv";
+  return events::trace_path(p, "auto");
+}
+
+// The control's event start times, detected with the run's own thresholds (as md stop does).
+std::vector<double> control_times(const fs::path& trace, const events::TraceColumns& want,
+                                  const events::DetectorParams& params) {
+  events::EventDetector det(params);
+  events::TraceStream ts(trace, want);
+  events::Sample s;
+  while (ts.next(s)) det.add(s);
+  det.finish();
+  std::vector<double> t;
+  for (const auto& e : det.events()) t.push_back(e.t_start);
+  return t;
+}
+
+// Adds the control's counts in the Omori window and in each bin of the rate.
+void add_control(Statistics& st, const fs::path& trace, const std::vector<double>& times) {
+  st.has_control = true;
+  st.control_trace = trace.string();
+  st.control_counts.assign(st.omori_hist.size(), 0);
+  for (double t : times) {
+    if (t < st.window.t_begin || t > st.window.t_end) continue;
+    ++st.control_n;
+    const double x = t - st.window.t_main;
+    for (std::size_t k = 0; k < st.omori_hist.size(); ++k)
+      if (x >= st.omori_hist[k].lo && (x < st.omori_hist[k].hi || k + 1 == st.omori_hist.size()) &&
+          x <= st.omori_hist[k].hi) {
+        ++st.control_counts[k];
+        break;
+      }
+  }
 }
 
 nlohmann::json stats_json(const Statistics& st, const events::StatsSpec& spec) {
@@ -135,6 +178,7 @@ nlohmann::json stats_json(const Statistics& st, const events::StatsSpec& spec) {
              {"n", o.n}, {"K", o.K}, {"K_err", o.K_err}, {"c", o.c}, {"c_err", o.c_err}, {"p", o.p},
              {"p_err", o.p_err}, {"log_likelihood", o.log_likelihood}, {"converged", o.converged},
              {"iterations", o.iterations}, {"note", o.note}};
+    if (st.has_control) omori["control"] = {{"trace", st.control_trace}, {"n", st.control_n}};
   }
   return {{"events_used", st.used}, {"t_min", spec.t_min}, {"t_max", spec.t_max},
           {"sizes", sizes}, {"waiting", waiting}, {"omori", omori}};
@@ -162,11 +206,14 @@ void write_stats_tables(const RunContext& run, const Statistics& st) {
   }
   wv.commit();
   if (!st.omori) return;
-  core::CsvWriter om(run.file("omori.csv"), {"t_lo", "t_hi", "t", "count", "rate", "rate_err", "fit_rate"});
-  for (const auto& b : st.omori_hist) {
+  core::CsvWriter om(run.file("omori.csv"),
+                     {"t_lo", "t_hi", "t", "count", "rate", "rate_err", "fit_rate", "control_count", "control_rate"});
+  for (std::size_t k = 0; k < st.omori_hist.size(); ++k) {
+    const auto& b = st.omori_hist[k];
     const double w = b.hi - b.lo;
     const double fit = st.fit.K == st.fit.K ? st.fit.K * events::omori_integral(st.fit.c, st.fit.p, b.lo, b.hi) / w : nan;
-    om.row({b.lo, b.hi, b.centre, double(b.count), b.rate, std::sqrt(double(b.count)) / w, fit});
+    const double cc = st.has_control ? double(st.control_counts[k]) : nan;
+    om.row({b.lo, b.hi, b.centre, double(b.count), b.rate, std::sqrt(double(b.count)) / w, fit, cc, cc / w});
   }
   om.commit();
 }
@@ -302,7 +349,11 @@ void run_events(RunOptions opt, const std::string& in_arg) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
   const auto& evs = det.events();
   const auto clock1 = std::chrono::steady_clock::now();
-  const Statistics st = statistics(evs, stats_spec, t_last);
+  Statistics st = statistics(evs, stats_spec, t_last);
+  if (st.omori && !stats_spec.omori_control.empty()) {
+    const fs::path ct = control_path(stats_spec.omori_control);
+    add_control(st, ct, control_times(ct, want, params));
+  }
   events::RateStateFit rs;
   std::vector<double> rs_model;
   if (!segments.empty()) {
@@ -389,6 +440,9 @@ void run_events(RunOptions opt, const std::string& in_arg) {
   if (st.waiting.cv == st.waiting.cv) summary += ", CV " + core::format_short(st.waiting.cv, 3);
   if (st.omori && st.fit.p == st.fit.p)
     summary += ", Omori p " + core::format_short(st.fit.p, 3) + " +- " + core::format_short(st.fit.p_err, 2);
+  if (st.omori)
+    summary += ", " + std::to_string(st.fit.n) + " events in the Omori window" +
+               (st.has_control ? " (control " + std::to_string(st.control_n) + ")" : "");
   if (!segments.empty())
     summary += ", rate-state a - b " + core::format_short(rs.a_minus_b, 3) + " +- " + core::format_short(rs.a_minus_b_err, 2);
   run.finish("events: " + std::to_string(rows) + " rows of " + trace.string() + ", noise floor " +

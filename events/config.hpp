@@ -31,6 +31,7 @@ struct StatsSpec {
   double omori_start = 0.0;   //!< the main shock / stop: t = 0 of the law
   double omori_skip = 0.0;    //!< >= 0
   double omori_end = -1.0;    //!< < 0: the trace's last time
+  std::string omori_control;  //!< a control trace or run folder ("" none), catalogued with the same thresholds
   std::size_t omori_bins = 20;
   std::size_t waiting_bins = 30;
   bool ratestate = false;          //!< fit the Dieterich-Ruina law to a rate-step run

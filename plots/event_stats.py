@@ -86,6 +86,14 @@ if om is not None:
     if pts:
         cx.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] for p in pts], fmt="o", ms=3.5,
                     color="tab:green", lw=0.8, label="events per unit time")
+    ctl = o.get("control")
+    if ctl is not None:
+        cp = [(t, r) for t, r in zip(om["t"], om["control_rate"]) if r == r and r > 0]
+        if cp:
+            cx.plot([p[0] for p in cp], [p[1] for p in cp], "s", ms=4, mfc="none", color="tab:purple",
+                    label="control: %d events" % ctl["n"])
+        else:
+            cx.plot([], [], "s", mfc="none", color="tab:purple", label="control: %d events" % ctl["n"])
     fx = [(t, r) for t, r in zip(om["t"], om["fit_rate"]) if r == r and r > 0]
     if fx:
         cx.plot([p[0] for p in fx], [p[1] for p in fx], "-", color="black", lw=1.2,
@@ -94,7 +102,10 @@ if om is not None:
     if pts:
         cx.set_yscale("log")
         cx.legend(fontsize=7, loc="lower left")
-    cx.set_title("(c) Omori-Utsu: %d events after t = %s" % (o["n"], fmt(o["t_main"], d=6)), loc="left", fontsize=9)
+    title = "(c) Omori-Utsu: %d events after t = %s" % (o["n"], fmt(o["t_main"], d=6))
+    if ctl is not None:
+        title += " (control %d)" % ctl["n"]
+    cx.set_title(title, loc="left", fontsize=9)
     if o.get("note"):
         cx.text(0.02, 0.95, o["note"], transform=cx.transAxes, fontsize=7, color="tab:red", va="top", wrap=True)
     cx.set_xlabel("t since the main shock / stop")

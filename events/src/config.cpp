@@ -38,6 +38,7 @@ omori = false              # fit the Omori-Utsu rate K / (c + t)^p to the event 
 omori_start = 0.0          # the time of the main shock or stop: t = 0 of the law
 omori_skip = 0.0           # the fit window begins at omori_start + omori_skip (leave out a relaxation), >= 0
 omori_end = -1.0           # the fit window's end; < 0 = the trace's last time
+omori_control = ""         # a control run (folder: stop_trace_frozen.csv, else its trace) or trace, catalogued with this run's thresholds: its count in the Omori window beside the fit; "" = none
 omori_bins = 20            # log-spaced bins of the rate in omori.csv (the figure), in [2, 1000]
 waiting_bins = 30          # log-spaced bins of the waiting-time density in waiting.csv, in [2, 1000]
 # Rate and state (a rate-step run: run.json beside the trace with results.schedule, segments of rate,
@@ -121,6 +122,7 @@ StatsSpec stats_spec_from_config(const core::Config& cfg, std::uint64_t seed) {
   s.omori_skip = cfg.get_double("events.omori_skip");
   s.omori_end = cfg.get_double("events.omori_end");
   s.omori_bins = count("events.omori_bins", 2, 1000);
+  s.omori_control = cfg.get_string("events.omori_control");
   s.waiting_bins = count("events.waiting_bins", 2, 1000);
   s.ratestate = cfg.get_bool("events.ratestate");
   s.rs_guess.a = cfg.get_double("events.rs_a");

@@ -25,6 +25,9 @@ check "the statistics' tables are written" test -s "$tmp/ev/ccdf.csv" -a -s "$tm
 "$bin" events --quiet --no-plot --in "$tmp/pt" --out "$tmp/evo" --set events.min_drop=0.1 --set events.omori=true \
   --set events.omori_start=100 2>/dev/null
 check "events.omori writes omori.csv and the fit's block" bash -c "test -s '$tmp/evo/omori.csv' && python3 -c \"import json; d=json.load(open('$tmp/evo/stats.json'))['omori']; assert d['fitted'] and d['t_main'] == 100\""
+"$bin" events --quiet --no-plot --in "$tmp/pt" --out "$tmp/evc" --set events.min_drop=0.1 --set events.omori=true \
+  --set "events.omori_control='$tmp/pt/trace_0_noaging.csv'" 2>/dev/null
+check "events.omori_control counts the control's events in the window" python3 -c "import json; d=json.load(open('$tmp/evc/stats.json'))['omori']['control']; assert d['n'] >= 1, d"
 "$bin" events defaults >"$tmp/defaults.toml" 2>&1
 check "events defaults prints the [events] keys" grep -q '^k = 5.0' "$tmp/defaults.toml"
 
