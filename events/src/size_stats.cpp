@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "core/threads.hpp"
 #include "core/validate.hpp"
 
 namespace events {
@@ -260,26 +261,28 @@ SizeStats size_statistics(const std::vector<double>& sizes, const SizeStatsSpec&
   st.lr = lr_power_law_vs_exponential(sorted, st.fit.xmin, st.fit.tau);
 
   if (spec.bootstrap > 0) {
-    core::RandomStream rng(spec.seed);
-    std::vector<double> taus, xmins, res(st.n), rlogs(st.n);
-    std::vector<std::size_t> idx(st.n);
-    taus.reserve(spec.bootstrap);
-    xmins.reserve(spec.bootstrap);
-    for (std::size_t b = 0; b < spec.bootstrap; ++b) {
+    // Resample b draws from its own stream split(b): the same numbers on any number of threads.
+    const core::RandomStream root(spec.seed);
+    std::vector<double> taus(spec.bootstrap, kNaN), xmins(spec.bootstrap, kNaN);
+    core::parallel_for(spec.bootstrap, [&](std::size_t b) {
+      core::RandomStream rng = root.split(b);
+      std::vector<std::size_t> idx(st.n);
+      std::vector<double> res(st.n), rlogs(st.n);
       for (auto& i : idx) i = std::size_t(rng.next_u64() % st.n);
       std::sort(idx.begin(), idx.end());  // sorted indices of sorted sizes: the resample sorted
       for (std::size_t i = 0; i < st.n; ++i) res[i] = sorted[idx[i]], rlogs[i] = logs[idx[i]];
       const PowerLawFit f = choose_and_fit(res, rlogs, spec, nullptr);
-      if (!f.ok()) continue;
-      taus.push_back(f.tau);
-      xmins.push_back(f.xmin);
-    }
-    st.bootstrap_ok = taus.size();
-    if (taus.size() >= 10) {
-      st.tau_lo = quantile(taus, 0.025);
-      st.tau_hi = quantile(taus, 0.975);
-      st.xmin_lo = quantile(xmins, 0.025);
-      st.xmin_hi = quantile(xmins, 0.975);
+      if (f.ok()) taus[b] = f.tau, xmins[b] = f.xmin;
+    });
+    std::vector<double> t_ok, x_ok;
+    for (std::size_t b = 0; b < spec.bootstrap; ++b)
+      if (taus[b] == taus[b]) t_ok.push_back(taus[b]), x_ok.push_back(xmins[b]);
+    st.bootstrap_ok = t_ok.size();
+    if (t_ok.size() >= 10) {
+      st.tau_lo = quantile(t_ok, 0.025);
+      st.tau_hi = quantile(t_ok, 0.975);
+      st.xmin_lo = quantile(x_ok, 0.025);
+      st.xmin_hi = quantile(x_ok, 0.975);
     }
   }
   return st;
