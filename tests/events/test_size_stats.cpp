@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "core/threads.hpp"
 #include "events/size_stats.hpp"
 
 namespace {
@@ -232,4 +233,22 @@ TEST(EventsSizeStats, FixedAndMaxcMethodsFit) {
   const auto c = events::size_statistics(s, spec);
   ASSERT_TRUE(c.fit.ok());
   EXPECT_NEAR(c.fit.xmin, 1.0, 1e-9);  // the modal 0.1-bin of log10 S is [0, 0.1): lower edge 10^-0.05 .. 10^0.05 centre 0
+}
+
+TEST(EventsSizeStats, BootstrapIsTheSameOnOneAndTwoThreads) {
+  core::RandomStream rng(31);
+  const auto s = pareto(400, 1.8, 1.0, rng);
+  events::SizeStatsSpec spec;
+  spec.bootstrap = 50;
+  spec.seed = 7;
+  const int before = core::threads();
+  core::set_threads(1);
+  const auto a = events::size_statistics(s, spec);
+  core::set_threads(2);
+  const auto b = events::size_statistics(s, spec);
+  core::set_threads(before);
+  EXPECT_EQ(a.tau_lo, b.tau_lo);
+  EXPECT_EQ(a.tau_hi, b.tau_hi);
+  EXPECT_EQ(a.xmin_hi, b.xmin_hi);
+  EXPECT_EQ(a.bootstrap_ok, 50u);
 }
