@@ -101,7 +101,7 @@ struct SizeStats {
   std::size_t n = 0;      //!< positive sizes
   PowerLawFit fit;        //!< at the chosen threshold
   BValue b;               //!< Aki-Utsu on m >= log10(fit.xmin) (= tau - 1 unbinned)
-  double mc_maxc = std::numeric_limits<double>::quiet_NaN();  //!< maximum-curvature m_c (always computed)
+  double mc_maxc = std::numeric_limits<double>::quiet_NaN();  //!< maximum-curvature m_c, always computed (binned: the modal bin's centre; unbinned: the lower edge of the modal 0.1-bin)
   double tau_lo = std::numeric_limits<double>::quiet_NaN();   //!< bootstrap 2.5 % / 97.5 % of tau
   double tau_hi = std::numeric_limits<double>::quiet_NaN();
   double xmin_lo = std::numeric_limits<double>::quiet_NaN();  //!< bootstrap 2.5 % / 97.5 % of xmin
