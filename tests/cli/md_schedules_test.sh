@@ -84,7 +84,7 @@ check "run.json: both counts" bash -c "python3 -c \"import json; r=json.load(ope
 [ $has_plot = 1 ] && check "stop.png drawn" test -s "$tmp/stop/stop.png"
 
 # kill -9 during the control, then the same command: every file as without the kill.
-k9=("${st[@]}" --no-plot --set stop.rest_time=300 --set md.checkpoint_every=2000)
+k9=("${st[@]}" --no-plot --set stop.rest_time=1500 --set md.checkpoint_every=2000)
 "$bin" md stop "${k9[@]}" --out "$tmp/k9_full" 2>/dev/null
 "$bin" md stop "${k9[@]}" --out "$tmp/k9" 2>/dev/null &
 pid=$!
