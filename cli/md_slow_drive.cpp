@@ -2,6 +2,8 @@
 // one rate, then a slow drive, measured window by window (md/slow_drive.hpp). md heal is the
 // paper's foto3_tanh (5e-5: the band heals), md stickslip its foto3 (5e-4: stick-slip in a
 // thin band, the stress drops catalogued by events/, the tracer lines around the largest slip).
+#include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -15,6 +17,7 @@
 #include "core/progress.hpp"
 #include "events/catalogue.hpp"
 #include "events/config.hpp"
+#include "events/waiting.hpp"
 #include "md/config.hpp"
 #include "md/io.hpp"
 #include "md/slow_drive.hpp"
@@ -138,6 +141,7 @@ void catalogue_drops(ProtocolRun& run, std::int64_t drive_start, std::int64_t fi
                                              "transient"});
   double largest = 0.0, sum = 0.0;
   std::size_t at = 0, counted = 0;
+  std::vector<double> times, sizes;
   for (const auto& ev : c.events) {
     const bool transient = ev.step_start < first_window_end;
     w.row({double(ev.index), ev.t_start, ev.t_end, ev.duration, ev.sigma_start, ev.sigma_end, ev.drop, ev.size,
@@ -147,8 +151,18 @@ void catalogue_drops(ProtocolRun& run, std::int64_t drive_start, std::int64_t fi
     if (ev.drop > largest) largest = ev.drop, at = ev.index;
     sum += ev.drop;
     ++counted;
+    times.push_back(ev.t_start), sizes.push_back(ev.size);
   }
   w.commit();
+  // the slips' statistics, by the shared events/ code: sizes and waiting times
+  const events::SizeStats ss = events::size_statistics(sizes, events::stats_spec_from_config(run.cfg, 1).sizes);
+  const events::WaitingStats wt = events::waiting_stats(times);
+  nlohmann::json stats = {{"tau", ss.fit.tau}, {"tau_err", ss.fit.tau_err}, {"b", ss.b.b}, {"b_err", ss.b.b_err},
+                          {"xmin", ss.fit.xmin}, {"tail", ss.fit.n_tail}, {"waiting_cv", wt.cv},
+                          {"waiting_cv_err", wt.cv_err}, {"note", ss.note}};
+  for (auto it = stats.begin(); it != stats.end(); ++it)
+    if (it->is_number_float() && !std::isfinite(it->get<double>())) *it = nullptr;
+  run.info.result("statistics", stats);
   run.info.result("events", counted);
   run.info.result("transient_drops", c.events.size() - counted);
   run.info.result("noise_floor", c.floor.floor);
@@ -172,8 +186,10 @@ void analyze(ProtocolRun& run, const Variant& v) {
   }
   run.info.result("drive_start_step", drive_start);
   const core::CsvTable w = core::read_csv(run.file("windows.csv"));
-  const auto share = w.values("band_share"), drive = w.values("drive"), ratio = w.values("g_ratio"),
-             cum = w.values("band_share_cumulative");
+  const auto share = w.values("band_share"), drive = w.values("drive"), ratio = w.values("g_ratio");
+  // (a run from before the accumulated share existed has no such column: NaN)
+  const bool has_cum = std::find(w.columns.begin(), w.columns.end(), "band_share_cumulative") != w.columns.end();
+  const auto cum = has_cum ? w.values("band_share_cumulative") : std::vector<double>(share.size(), std::nan(""));
   double first = -1.0, last = -1.0, band_end = -1.0, ratio_end = -1.0, cum_last = -1.0, ratio_last = -1.0;
   for (std::size_t i = 0; i < share.size(); ++i) {
     if (drive[i] == 0.0) band_end = share[i], ratio_end = ratio[i];

@@ -3,6 +3,7 @@
 // (the aftershocks, catalogued by events/); the control (control/) rests from the same state
 // with aging frozen. Position frames during the rest (frames.bin) give the displacement field
 // of single aftershocks.
+#include <cmath>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -16,6 +17,7 @@
 #include "core/validate.hpp"
 #include "events/catalogue.hpp"
 #include "events/config.hpp"
+#include "events/waiting.hpp"
 #include "md/config.hpp"
 #include "md/frames.hpp"
 #include "md/io.hpp"
@@ -177,18 +179,35 @@ events::DetectorParams catalogue_rest(const fs::path& trace_file, std::int64_t s
   const double settle = cfg.get_double("stop.settle_time"), t_stop = samples.front().t;
   double largest = 0.0;
   std::size_t after = 0;
+  std::vector<double> times, sizes;
   for (const auto& ev : c.events) {
     const bool aftershock = ev.t_start - t_stop >= settle;
     w.row({double(ev.index), ev.t_start, ev.t_end, ev.duration, ev.sigma_start, ev.sigma_end, ev.drop, ev.size,
            double(ev.step_start), double(ev.step_end), ev.activity_peak, ev.truncated ? 1.0 : 0.0,
            ev.t_start - t_stop, aftershock ? 1.0 : 0.0});
-    if (aftershock) largest = std::max(largest, ev.drop), ++after;
+    if (aftershock) largest = std::max(largest, ev.drop), ++after, times.push_back(ev.t_start), sizes.push_back(ev.size);
   }
   w.commit();
+  // the aftershocks' statistics, by the shared events/ code: Omori-Utsu from the stop (the
+  // window after settle_time), waiting times, sizes
+  const events::StatsSpec st = events::stats_spec_from_config(cfg, 1);
+  events::OmoriFit om;
+  if (t_stop + settle < samples.back().t)
+    om = events::fit_omori(times, {t_stop, t_stop + settle, samples.back().t});
+  else
+    om.note = "stop.settle_time covers the whole rest";
+  const events::WaitingStats wt = events::waiting_stats(times);
+  const events::SizeStats ss = events::size_statistics(sizes, st.sizes);
+  nlohmann::json stats = {{"omori_p", om.p}, {"omori_p_err", om.p_err}, {"omori_c", om.c}, {"omori_c_err", om.c_err},
+                          {"omori_K", om.K}, {"omori_events", om.n}, {"omori_note", om.note},
+                          {"waiting_cv", wt.cv}, {"waiting_cv_err", wt.cv_err}, {"tau", ss.fit.tau},
+                          {"tau_err", ss.fit.tau_err}, {"b", ss.b.b}, {"b_err", ss.b.b_err}, {"sizes_note", ss.note}};
+  for (auto it = stats.begin(); it != stats.end(); ++it)
+    if (it->is_number_float() && !std::isfinite(it->get<double>())) *it = nullptr;
   out = {{"samples", samples.size()}, {"drops", c.events.size()}, {"events", after}, {"noise_floor", c.floor.floor},
          {"threshold", c.params.threshold}, {"largest_drop", largest},
          {"sigma_at_stop", samples.front().sigma}, {"sigma_at_end", samples.back().sigma},
-         {"thresholds_from", given ? "the aging run" : "this trace's noise floor"}};
+         {"thresholds_from", given ? "the aging run" : "this trace's noise floor"}, {"statistics", stats}};
   return c.params;
 }
 
