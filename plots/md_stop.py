@@ -54,7 +54,7 @@ ax.set_ylabel(r"$\sigma$")
 ax.legend(fontsize=8)
 settle = json.load(open(os.path.join(run, "run.json")))["parameters"]["stop"]["settle_time"]
 ax.axvspan(1.0, max(settle, 1.0), color="0.92", lw=0)
-ax.set_title("(b) after the stop: drops above %.3g after t = %g (shaded: the stop's relaxation)"
+ax.set_title("(b) after the stop: drops above %.3g after t = %g\n(shaded: the stop's own relaxation)"
              % (res["aftershocks"].get("threshold", np.nan), settle), fontsize=10)
 save(fig, os.path.join(run, "stop.png"))
 
