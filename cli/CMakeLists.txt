@@ -10,6 +10,7 @@ add_executable(agingshear
   md_ratestep.cpp
   md_slow_drive.cpp
   md_stop.cpp
+  md_events.cpp
   md_flowcurve.cpp
   md_ratemap.cpp
   md_movie.cpp

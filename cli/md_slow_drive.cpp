@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/md_events.hpp"
 #include "cli/md_protocol.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
@@ -125,28 +126,19 @@ class WindowFiles : public md::ShearObserver {
 // first window are the relaxation after the step down from the band's rate ("transient"), not
 // stick-slip: left out of the counts and of the largest.
 void catalogue_drops(ProtocolRun& run, std::int64_t drive_start, std::int64_t first_window_end) {
-  const core::CsvTable trace = core::read_csv(run.file("trace.csv"));
-  const auto t = trace.values("t"), sigma = trace.values("sigma_xy"), ke = trace.values("kinetic"),
-             step = trace.values("step");
-  std::vector<events::Sample> samples;
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (step[i] >= double(drive_start)) samples.push_back({t[i], sigma[i], ke[i], std::int64_t(step[i])});
+  const std::vector<events::Sample> samples = md_trace_samples(run.file("trace.csv"), drive_start);
   if (samples.size() < 8) {
     core::warn("md stickslip: fewer than 8 samples in the drive; no catalogue");
     return;
   }
   const events::Catalogue c = events::catalogue(samples, events::spec_from_config(run.cfg));
-  core::CsvWriter w(run.file("events.csv"), {"index", "t_start", "t_end", "duration", "sigma_start", "sigma_end",
-                                             "drop", "size", "step_start", "step_end", "activity_peak", "truncated",
-                                             "transient"});
+  core::CsvWriter w(run.file("events.csv"), event_columns({"transient"}));
   double largest = 0.0, sum = 0.0;
   std::size_t at = 0, counted = 0;
   std::vector<double> times, sizes;
   for (const auto& ev : c.events) {
     const bool transient = ev.step_start < first_window_end;
-    w.row({double(ev.index), ev.t_start, ev.t_end, ev.duration, ev.sigma_start, ev.sigma_end, ev.drop, ev.size,
-           double(ev.step_start), double(ev.step_end), ev.activity_peak, ev.truncated ? 1.0 : 0.0,
-           transient ? 1.0 : 0.0});
+    w.row(event_row(ev, {transient ? 1.0 : 0.0}));
     if (transient) continue;
     if (ev.drop > largest) largest = ev.drop, at = ev.index;
     sum += ev.drop;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/md_events.hpp"
 #include "cli/md_protocol.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
@@ -151,14 +152,8 @@ md::ShearSpec io_from_config(const core::Config& cfg) {
 events::DetectorParams catalogue_rest(const fs::path& trace_file, std::int64_t stop, const core::Config& cfg,
                                       const fs::path& file, nlohmann::json& out,
                                       const events::DetectorParams* given = nullptr) {
-  const core::CsvTable trace = core::read_csv(trace_file);
-  const auto t = trace.values("t"), sigma = trace.values("sigma_xy"), ke = trace.values("kinetic"),
-             step = trace.values("step");
-  std::vector<events::Sample> samples;
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (step[i] >= double(stop)) samples.push_back({t[i], sigma[i], ke[i], std::int64_t(step[i])});
-  core::CsvWriter w(file, {"index", "t_start", "t_end", "duration", "sigma_start", "sigma_end", "drop", "size",
-                           "step_start", "step_end", "activity_peak", "truncated", "t_since_stop", "aftershock"});
+  const std::vector<events::Sample> samples = md_trace_samples(trace_file, stop);
+  core::CsvWriter w(file, event_columns({"t_since_stop", "aftershock"}));
   if (samples.size() < 8) {
     w.commit();
     out = {{"samples", samples.size()}, {"events", 0}};
@@ -182,9 +177,7 @@ events::DetectorParams catalogue_rest(const fs::path& trace_file, std::int64_t s
   std::vector<double> times, sizes;
   for (const auto& ev : c.events) {
     const bool aftershock = ev.t_start - t_stop >= settle;
-    w.row({double(ev.index), ev.t_start, ev.t_end, ev.duration, ev.sigma_start, ev.sigma_end, ev.drop, ev.size,
-           double(ev.step_start), double(ev.step_end), ev.activity_peak, ev.truncated ? 1.0 : 0.0,
-           ev.t_start - t_stop, aftershock ? 1.0 : 0.0});
+    w.row(event_row(ev, {ev.t_start - t_stop, aftershock ? 1.0 : 0.0}));
     if (aftershock) largest = std::max(largest, ev.drop), ++after, times.push_back(ev.t_start), sizes.push_back(ev.size);
   }
   w.commit();
